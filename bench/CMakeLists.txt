@@ -1,0 +1,8 @@
+# Benchmarks print ratios against a baseline measured in the same run (absolute times drift on shared machines).
+file(GLOB FOCUS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${FOCUS_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE focus benchmark::benchmark)
+  target_compile_options(${name} PRIVATE ${FOCUS_WARNINGS})
+endforeach()

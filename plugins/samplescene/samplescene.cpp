@@ -1,0 +1,31 @@
+// --samplescene pushes the bundled procedural RGBA+Z scene (the input of the README's main command).
+#include "focus/command.h"
+#include "focus/sample_scene.h"
+
+namespace {
+
+bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
+{
+    focus::SampleSceneOptions opt;
+    std::string why;
+    if (!m.getInt("width", opt.width, &why) || !m.getInt("height", opt.height, &why)
+        || !m.getInt("supersample", opt.supersample, &why) || !m.getNumber("focal", opt.focalLength_mm, &why)
+        || !m.getNumber("sensor", opt.sensorWidth_mm, &why))
+        return s.fail("--samplescene: " + why);
+    auto buf = std::make_shared<OIIO::ImageBuf>();
+    if (!focus::renderSampleScene(*buf, opt, s.nthreads))
+        return s.fail("--samplescene: " + buf->geterror());
+    s.stack.push_back({buf, "samplescene"});
+    return true;
+}
+
+focus::CommandRegistrar sampleSceneCommand{focus::Command{
+    "--samplescene", "", 0, "Push the bundled procedural RGBA+Z+id scene (spheres, floor, wall lights; depth in m)",
+    {{"width", "pixels (default 480)"},
+     {"height", "pixels (default 270)"},
+     {"supersample", "colour samples per pixel along each axis (default 2)"},
+     {"focal", "pinhole focal length, mm (default 35)"},
+     {"sensor", "film-back width, mm (default 36)"}},
+    pushSampleScene}};
+
+}  // namespace

@@ -1,0 +1,26 @@
+// Which channels the focus processor spreads, and under which wavelength: one PSF bank and one eq. 22
+// denominator per wavelength (the paper keeps one denominator common to its three primaries).
+#pragma once
+#include <OpenImageIO/imagebuf.h>
+
+#include <vector>
+
+namespace focus::detail {
+
+struct WavelengthGroup {
+    double wavelength_nm = 0.0;
+    std::vector<int> channels;
+};
+
+/// The channels of `spec` to spread (all but the depth channel and isDataChannel ones), grouped by wavelength:
+/// with three channelWavelengths_nm, R, G and B (also as layer.R, …) take them in that order and every other
+/// channel takes defaultWavelength_nm; with none, one group of defaultWavelength_nm. Groups appear in the
+/// order of their first channel; none when nothing is to be spread.
+std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& spec, int depthChannel,
+                                                       const std::vector<double>& channelWavelengths_nm,
+                                                       double defaultWavelength_nm);
+
+/// Indices of the channels carried through unchanged: the depth channel and the isDataChannel ones.
+std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel);
+
+}  // namespace focus::detail

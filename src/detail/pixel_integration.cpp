@@ -1,0 +1,138 @@
+#include "detail/pixel_integration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace focus::detail {
+namespace {
+
+/// Area of the disc of radius r about the origin inside [0, a] × [0, b], for a, b ≥ 0.
+double quarterDiscArea(double r, double a, double b)
+{
+    a = std::min(a, r);
+    b = std::min(b, r);
+    if (a <= 0.0 || b <= 0.0)
+        return 0.0;
+    if (a * a + b * b <= r * r)
+        return a * b;
+    // Height b up to x = xc where the circle crosses y = b, then under the circle: ∫ √(r² − x²) dx.
+    const double xc = std::sqrt(r * r - b * b);
+    const auto underCircle = [r](double x) {
+        return 0.5 * (x * std::sqrt(std::max(0.0, r * r - x * x)) + r * r * std::asin(std::min(1.0, x / r)));
+    };
+    return b * xc + underCircle(a) - underCircle(xc);
+}
+
+/// Area of the disc inside [a0, a1] × [b0, b1] within the first quadrant, by inclusion–exclusion.
+double quadrantPieceArea(double r, double a0, double a1, double b0, double b1)
+{
+    return quarterDiscArea(r, a1, b1) - quarterDiscArea(r, a0, b1) - quarterDiscArea(r, a1, b0)
+           + quarterDiscArea(r, a0, b0);
+}
+
+}  // namespace
+
+double nearestDistance(const Rect& rect)
+{
+    const double x = std::max({rect.x0, -rect.x1, 0.0});
+    const double y = std::max({rect.y0, -rect.y1, 0.0});
+    return std::hypot(x, y);
+}
+
+double farthestDistance(const Rect& rect)
+{
+    return std::hypot(std::max(std::abs(rect.x0), std::abs(rect.x1)), std::max(std::abs(rect.y0), std::abs(rect.y1)));
+}
+
+Rect pixelRect(int dx, int dy, double offsetX_px, double offsetY_px)
+{
+    return {dx - 0.5 - offsetX_px, dx + 0.5 - offsetX_px, dy - 0.5 - offsetY_px, dy + 0.5 - offsetY_px};
+}
+
+Rect unstretched(const Rect& rect, double aspect)
+{
+    return {rect.x0 / aspect, rect.x1 / aspect, rect.y0, rect.y1};
+}
+
+double discAreaInRect(double r, const Rect& rect)
+{
+    if (r <= 0.0)
+        return 0.0;
+    // The disc is symmetric in both axes: fold the parts of the rectangle in each quadrant into the first.
+    const double xPieces[2][2] = {{std::max(rect.x0, 0.0), std::max(rect.x1, 0.0)},
+                                  {std::max(-rect.x1, 0.0), std::max(-rect.x0, 0.0)}};
+    const double yPieces[2][2] = {{std::max(rect.y0, 0.0), std::max(rect.y1, 0.0)},
+                                  {std::max(-rect.y1, 0.0), std::max(-rect.y0, 0.0)}};
+    double area = 0.0;
+    for (const auto& x : xPieces)
+        for (const auto& y : yPieces)
+            if (x[1] > x[0] && y[1] > y[0])
+                area += quadrantPieceArea(r, x[0], x[1], y[0], y[1]);
+    return area;
+}
+
+int tableRadiusFor(double support_px, double offsetX_px, double offsetY_px)
+{
+    // Pixel d spans [d − ½, d + ½]: it is needed while d − ½ < |offset| + support.
+    const double reach = support_px + std::max(std::abs(offsetX_px), std::abs(offsetY_px));
+    return std::max(0, int(std::ceil(reach - 0.5)));
+}
+
+void makePointTable(PsfTable& table)
+{
+    table.resize(0);
+    table.weights[0] = 1.0f;
+}
+
+void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
+               const std::function<double(const Rect&)>& pixelWeight, PsfTable& table)
+{
+    table.resize(tableRadiusFor(support_px, offsetX_px, offsetY_px));
+    const int radius = table.radius, width = table.width();
+    const auto set = [&](int dx, int dy, float weight) {
+        table.weights[size_t(dy + radius) * size_t(width) + size_t(dx + radius)] = weight;
+    };
+    const bool mirror = quadrantSymmetric && offsetX_px == 0.0 && offsetY_px == 0.0;
+    const int first = mirror ? 0 : -radius;
+    for (int dy = first; dy <= radius; ++dy)
+        for (int dx = first; dx <= radius; ++dx) {
+            const float weight = float(pixelWeight(pixelRect(dx, dy, offsetX_px, offsetY_px)));
+            set(dx, dy, weight);
+            if (mirror) {
+                set(-dx, dy, weight);
+                set(dx, -dy, weight);
+                set(-dx, -dy, weight);
+            }
+        }
+}
+
+RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
+                                  double step_px)
+{
+    RadialProfile profile;
+    profile.step_px = step_px;
+    profile.shellIntensity.resize(size_t(std::max(1.0, std::ceil(support_px / step_px))));
+    for (size_t k = 0; k < profile.shellIntensity.size(); ++k)
+        profile.shellIntensity[k] = intensity((k + 0.5) * step_px);
+    return profile;
+}
+
+double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect)
+{
+    // Only the shells between the rectangle's nearest and farthest points change A_rect.
+    const size_t shells = profile.shellIntensity.size();
+    const size_t first = size_t(nearestDistance(rect) / profile.step_px);
+    const size_t last = std::min(shells, size_t(farthestDistance(rect) / profile.step_px) + 1);
+    if (first >= last)
+        return 0.0;
+    double sum = 0.0;
+    double innerArea = discAreaInRect(double(first) * profile.step_px, rect);
+    for (size_t k = first; k < last; ++k) {
+        const double outerArea = discAreaInRect(double(k + 1) * profile.step_px, rect);
+        sum += profile.shellIntensity[k] * (outerArea - innerArea);
+        innerArea = outerArea;
+    }
+    return sum;
+}
+
+}  // namespace focus::detail

@@ -1,0 +1,65 @@
+// Integrating a PSF over pixel squares (eq. 23), shared by every PSF kind.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "focus/psf.h"
+
+namespace focus::detail {
+
+/// A geometric CoC radius below this is a point: all weight lands in the sample's own pixel. A disc of 1e-6 px
+/// covers 3e-12 px², far below what float weights resolve, and treating it as a point makes a zero CoC
+/// reproduce its input exactly and spares the kinds a division by a vanishing radius.
+constexpr double kPointCocRadius_px = 1e-6;
+
+/// An axis-aligned rectangle [x0, x1] × [y0, y1], in pixels relative to the sample's image point.
+struct Rect {
+    double x0, x1, y0, y1;
+};
+
+/// Pixel (dx, dy) of a table for a sample at (offsetX_px, offsetY_px) from the centre of pixel (0, 0).
+Rect pixelRect(int dx, int dy, double offsetX_px, double offsetY_px);
+
+/// `rect` with x divided by `aspect`: where an x-stretched kernel reads its unstretched self. The integral
+/// over `rect` of the stretched kernel is `aspect` times the integral of the unstretched one over this.
+Rect unstretched(const Rect& rect, double aspect);
+
+/// Distance from the origin to the nearest and to the farthest point of `rect`.
+double nearestDistance(const Rect& rect);
+double farthestDistance(const Rect& rect);
+
+/// Area of rect ∩ the disc of radius r about the origin, in closed form.
+double discAreaInRect(double r, const Rect& rect);
+
+/// The smallest table radius whose pixels hold a kernel of radius support_px about a sample at
+/// (offsetX_px, offsetY_px) from the centre of pixel (0, 0).
+int tableRadiusFor(double support_px, double offsetX_px, double offsetY_px);
+
+/// Psf::intensity of a point (CoC radius below kPointCocRadius_px): 1 at the image point, 0 elsewhere.
+inline double pointIntensity(double x_px, double y_px) { return x_px == 0.0 && y_px == 0.0 ? 1.0 : 0.0; }
+
+/// table ← a single pixel of weight 1: the limit of every geometric PSF as its circle of confusion shrinks.
+void makePointTable(PsfTable& table);
+
+/// table ← pixelWeight(pixelRect(dx, dy, …)) for every pixel within the support. With `quadrantSymmetric` and
+/// a zero offset only the quadrant dx, dy ≥ 0 is evaluated and mirrored into the other three (§3.2).
+void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
+               const std::function<double(const Rect&)>& pixelWeight, PsfTable& table);
+
+/// A radially symmetric intensity as concentric shells of width step_px: shell k spans
+/// [k·step_px, (k+1)·step_px] and carries the intensity at its mid-radius. Zero beyond the last shell.
+struct RadialProfile {
+    double step_px = 1.0;
+    std::vector<double> shellIntensity;
+};
+
+/// Samples intensity(r) at the mid-radius of each shell of width step_px out to support_px.
+RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
+                                  double step_px);
+
+/// ∫∫_rect I(√(x² + y²)) dx dy for the profile I: eq. 23's h = ∫ I(r) · arclen_rect(r) dr, taken shell by shell
+/// as Σ_k I_k · [A_rect(r_k+1) − A_rect(r_k)] with A_rect the exact disc ∩ rect area (dA/dr = arclen). Exact
+/// for a shell-wise constant I, so rings finer than a pixel are integrated, never point-sampled.
+double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect);
+
+}  // namespace focus::detail

@@ -1,0 +1,37 @@
+// The focus processor's per-sample pass: depth → signed circle of confusion → the PSF tables the sample
+// spreads with (Potmesil & Chakravarty §3.2, "the table nearest to the sample's z' depth").
+#pragma once
+#include <vector>
+
+#include "detail/scatter.h"
+#include "focus/lens.h"
+
+namespace focus::detail {
+
+/// How a sample's depth becomes its CoC radius in output pixels.
+struct DepthToCoc {
+    const Lens* lens = nullptr;
+    int depthChannel = -1;
+    int inputWidth_px = 0;  ///< full (display) width of the input: the film pitch of the samples
+
+    /// Signed radius, NaN when the sample's depth is unusable.
+    double cocRadius_px(const SampleField& field, size_t sample) const;
+};
+
+struct CocRange {
+    double minRadius_px = 0.0;  ///< smallest |radius| of the usable samples (0 when there are none)
+    double maxRadius_px = 0.0;
+    long long usable = 0;
+    long long skipped = 0;      ///< depth not a positive finite number
+};
+
+/// The range of CoC radii in the field: the span the bank's ladder must cover (Fig. 10).
+CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nthreads);
+
+/// field.kernels, inFront and maxTableRadius from each sample's CoC radius and sub-pixel phase. A sample in front
+/// of focus whose group's kernel lacks point symmetry takes the table of the mirrored phase, which the scatter
+/// reads reversed: T'_o(d) = T_{−o}(−d).
+void assignKernels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups,
+                   int nthreads);
+
+}  // namespace focus::detail

@@ -1,0 +1,113 @@
+// focustool: an oiiotool-style image stack whose commands come from plugins/ (linked in, registered at
+// start-up) and from modules on FOCUS_PLUGIN_PATH. It only parses and chains; the library does the work.
+#include "focus/command.h"
+
+#include <OpenImageIO/argparse.h>
+#include <OpenImageIO/strutil.h>
+#include <OpenImageIO/sysutil.h>
+
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+
+namespace {
+
+std::string helpWithModifiers(const focus::Command& c)
+{
+    std::string help = c.help;
+    for (const auto& [key, what] : c.modifiers)
+        help += "\n    :" + key + "= " + what;
+    return help;
+}
+
+/// ArgParse's "-o %s:FILE" form: one %s per argument, named by the command's metavar words.
+std::string argParseFormat(const focus::Command& c)
+{
+    const std::vector<std::string> names = OIIO::Strutil::splits(c.metavar, " ");
+    std::string format = c.name;
+    for (int i = 0; i < c.nargs; ++i)
+        format += " %s:" + (size_t(i) < names.size() ? names[size_t(i)] : std::string("ARG"));
+    return format;
+}
+
+/// Rejects modifiers a command does not declare, so a typo never silently does nothing.
+bool checkModifiers(const focus::Command& c, const focus::Modifiers& m, focus::Session& session)
+{
+    for (const auto& [key, value] : m.values()) {
+        bool known = false;
+        for (const auto& declared : c.modifiers)
+            known = known || declared.first == key;
+        if (!known) {
+            std::vector<std::string> names;
+            for (const auto& declared : c.modifiers)
+                names.push_back(declared.first);
+            return session.fail(c.name + ": unknown modifier '" + key + "'"
+                                + (names.empty() ? std::string(" (it takes none)")
+                                                 : " (known: " + OIIO::Strutil::join(names, ", ") + ")"));
+        }
+    }
+    return true;
+}
+
+void invoke(const focus::Command& c, OIIO::cspan<const char*> argv, focus::Session& session, OIIO::ArgParse& ap)
+{
+    if (!session.error().empty())
+        return;
+    std::string name;
+    const focus::Modifiers mods = focus::Modifiers::parse(argv[0], &name);
+    std::vector<std::string> args(argv.begin() + 1, argv.end());
+    if (!checkModifiers(c, mods, session) || !c.run(session, mods, args))
+        ap.abort();
+}
+
+}  // namespace
+
+int main(int argc, const char** argv)
+{
+    focus::Session session(std::cout, std::cerr);
+    auto& registry = focus::CommandRegistry::global();
+    if (const char* path = std::getenv("FOCUS_PLUGIN_PATH"))
+        for (const std::string& problem : focus::loadPlugins(path, registry))
+            std::cerr << "focustool: warning: " << problem << "\n";
+
+    OIIO::ArgParse ap;
+    ap.intro("focustool -- a real camera's depth of field for rendered images\n"
+             "Inputs push images on a stack; commands act on the top; -o writes it.")
+        .usage("focustool [options] [INPUT] [--command[:key=value...] ARGS...] ... -o OUTPUT")
+        .add_version(PROJECT_VERSION_STRING)
+        .exit_on_error(false);
+    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> argv) {
+        const focus::Command* read = registry.find("-i");
+        if (read && session.error().empty() && !read->run(session, focus::Modifiers{}, {argv[0]}))
+            ap.abort();
+    });
+    ap.arg("-v").help("Verbose: print what each command does").action([&](OIIO::cspan<const char*>) { session.verbosity = 2; });
+    ap.arg("-q").help("Quiet: only errors").action([&](OIIO::cspan<const char*>) { session.verbosity = 0; });
+    ap.arg("--threads %d:N").help("Threads to use (0 = all cores)").action([&](OIIO::cspan<const char*> a) {
+        session.nthreads = OIIO::Strutil::stoi(a[1]);
+    });
+    for (const focus::Command& c : registry.commands())
+        ap.arg(argParseFormat(c).c_str())
+            .help(helpWithModifiers(c))
+            .action([&](OIIO::cspan<const char*> a) { invoke(c, a, session, ap); });
+
+    if (argc <= 1) {
+        ap.print_help();
+        return 0;
+    }
+    int parsed = 0;
+    try {
+        parsed = ap.parse_args(argc, argv);
+    } catch (const std::exception& e) {
+        session.fail(std::string("internal error: ") + e.what());
+    }
+    if (!session.error().empty()) {
+        std::cerr << "focustool: " << session.error() << "\n";
+        return 1;
+    }
+    if (parsed < 0) {
+        std::cerr << "focustool: " << ap.geterror() << " (see focustool --help)\n";
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,152 @@
+// focustool as users run it: real files in, real files out, exit codes and one-line errors.
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+using focus::test::runFocustool;
+using focus::test::scratchDir;
+
+namespace {
+
+int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Focustool, LensInfoPrintsTable1RowAsJson)
+{
+    auto r = runFocustool({"--lensinfo:focal=55:fstop=5.6:focus=2000:units=mm"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j.at("hyperfocal_mm").get<double>(), 9821.4, 0.1);
+    EXPECT_NEAR(j.at("near_mm").get<double>(), 1662, 1.0);
+    EXPECT_NEAR(j.at("far_mm").get<double>(), 2511, 1.0);
+    EXPECT_NEAR(j.at("depth_of_field_mm").get<double>(), 849, 1.5);
+}
+
+TEST(Focustool, LensInfoFarLimitIsNullBeyondHyperfocal)
+{
+    auto r = runFocustool({"--lensinfo:focal=55:fstop=22:focus=3"});  // metres by default; H = 2.5 m
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.at("far_mm").is_null());
+    EXPECT_TRUE(j.at("depth_of_field_mm").is_null());
+    EXPECT_NEAR(j.at("focus_distance_mm").get<double>(), 3000.0, 1e-9);
+}
+
+TEST(Focustool, LensInfoFollowsAnEarlierLens)
+{
+    auto r = runFocustool({"--lens:focal=55:fstop=11:focus=980:units=mm", "--lensinfo"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NEAR(nlohmann::json::parse(r.out).at("far_mm").get<double>(), 1219, 1.0);
+}
+
+TEST(Focustool, HelpListsEveryCommand)
+{
+    auto r = runFocustool({"--help"});
+    ASSERT_EQ(r.exitCode, 0);
+    for (const char* c : {"-i", "-o", "--ch", "--info", "--lens", "--lensinfo", "--samplescene", "-v", "-q"})
+        EXPECT_NE(r.out.find(c), std::string::npos) << c;
+}
+
+TEST(Focustool, UnknownModifierIsAOneLineError)
+{
+    auto r = runFocustool({"--lensinfo:focal=55:fstpo=2"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("fstpo"), std::string::npos) << r.err;
+}
+
+TEST(Focustool, BadLensValueIsNamed)
+{
+    auto r = runFocustool({"--lensinfo:focal=55:fstop=0:focus=2"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("f-number"), std::string::npos) << r.err;
+    r = runFocustool({"--lensinfo:focal=55:fstop=2:focus=abc"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("focus=abc"), std::string::npos) << r.err;
+}
+
+TEST(Focustool, MissingInputNamesTheFileAndWritesNothing)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({dir + "/nope.exr", "-o", dir + "/out.exr"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("nope.exr"), std::string::npos) << r.err;
+    EXPECT_FALSE(OIIO::Filesystem::exists(dir + "/out.exr"));
+}
+
+TEST(Focustool, UnwritableOutputLeavesNoFileBehind)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=16:height=8", "-o", dir + "/missing/out.exr"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("missing/out.exr"), std::string::npos) << r.err;
+    std::vector<std::string> left;
+    OIIO::Filesystem::get_directory_entries(dir, left, true);
+    EXPECT_TRUE(left.empty());
+}
+
+TEST(Focustool, SampleSceneRoundTripsThroughExrAndPng)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=64:height=36", "-o", dir + "/s.exr", "-o", dir + "/s.png"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf exr(dir + "/s.exr"), png(dir + "/s.png");
+    ASSERT_TRUE(exr.read()) << exr.geterror();
+    ASSERT_TRUE(png.read()) << png.geterror();
+    EXPECT_EQ(exr.spec().channelnames, (std::vector<std::string>{"R", "G", "B", "A", "Z", "id"}));
+    EXPECT_EQ(png.spec().nchannels, 4);  // PNG keeps R, G, B, A only
+    // Depth is metres along the axis: the floor and spheres are nearer than the wall at 6 m.
+    const auto stats = OIIO::ImageBufAlgo::computePixelStats(exr);
+    EXPECT_GT(stats.min[4], 0.5f);
+    EXPECT_LE(stats.max[4], 6.01f);
+    std::vector<std::string> left;
+    OIIO::Filesystem::get_directory_entries(dir, left, true);
+    EXPECT_EQ(left.size(), 2u) << "temporary files left behind";
+}
+
+TEST(Focustool, BundledSampleIsReproducedByItsGenerator)
+{
+    const std::string sample = std::string(FOCUS_SOURCE_DIR) + "/samples/scene.exr";
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene", "-o", dir + "/scene.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf a(sample), b(dir + "/scene.exr");
+    const auto cmp = OIIO::ImageBufAlgo::compare(a, b, 0.0f, 0.0f);
+    EXPECT_FALSE(cmp.error) << a.geterror() << b.geterror();
+    EXPECT_EQ(cmp.maxerror, 0.0) << "regenerate samples/scene.exr with samples/make_samples.sh";
+}
+
+TEST(Focustool, ChannelSelectionRenamesAndFills)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=8:height=4", "--ch", "R,G,B,A=0.5,depth.Z=Z", "-o:type=float",
+                           dir + "/c.exr", "--info"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf c(dir + "/c.exr");
+    ASSERT_TRUE(c.read());
+    EXPECT_EQ(c.spec().channelnames, (std::vector<std::string>{"R", "G", "B", "A", "depth.Z"}));
+    EXPECT_FLOAT_EQ(c.getchannel(3, 2, 0, 3), 0.5f);
+    EXPECT_GT(c.getchannel(3, 2, 0, 4), 0.5f);
+    EXPECT_NE(r.out.find("depth.Z"), std::string::npos) << r.out;
+    r = runFocustool({"--samplescene:width=8:height=4", "--ch", "R,nothere"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("nothere"), std::string::npos);
+}
+
+TEST(Focustool, RunTimePluginFromPluginPath)
+{
+    auto r = runFocustool({"--samplescene:width=4:height=4", "--hello:name=plugin"},
+                          {std::string("FOCUS_PLUGIN_PATH=") + FOCUS_TEST_PLUGIN_DIR});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out, "hello plugin (1 on the stack)\n");
+    r = runFocustool({"--hello"});
+    EXPECT_NE(r.exitCode, 0);  // not loaded without the path
+}
+
+}  // namespace
