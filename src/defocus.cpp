@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "detail/channel_groups.h"
-#include "detail/sample_kernels.h"
+#include "detail/sample_levels.h"
 #include "detail/scatter.h"
 
 namespace focus {
@@ -94,16 +94,30 @@ bool outputSpec(const OIIO::ImageSpec& in, int s, OIIO::ImageSpec& out, std::str
     return true;
 }
 
+/// True when buf's pixels are local, float and contiguous: they can be read or written in place.
+bool hasFloatPixels(const OIIO::ImageBuf& buf)
+{
+    const OIIO::stride_t pixelBytes = OIIO::stride_t(buf.nchannels()) * OIIO::stride_t(sizeof(float));
+    return buf.localpixels() && buf.spec().format == OIIO::TypeFloat && buf.pixel_stride() == pixelBytes
+           && buf.scanline_stride() == pixelBytes * buf.spec().width;
+}
+
+/// The samples' values: src's own pixels when they are float in memory, else a float copy.
 bool readSamples(const OIIO::ImageBuf& src, int supersample, detail::SampleField& field, std::string* error)
 {
     field.window = src.roi();
     field.supersample = supersample;
     field.channels = src.nchannels();
-    field.values.resize(field.window.npixels() * size_t(field.channels));
-    if (!src.get_pixels(field.window, OIIO::TypeFloat, field.values.data())) {
+    if (hasFloatPixels(src)) {
+        field.values = static_cast<const float*>(src.localpixels());
+        return true;
+    }
+    field.ownedValues.resize(field.sampleCount() * size_t(field.channels));
+    if (!src.get_pixels(field.window, OIIO::TypeFloat, field.ownedValues.data())) {
         *error = "cannot read the input's pixels: " + src.geterror();
         return false;
     }
+    field.values = field.ownedValues.data();
     return true;
 }
 
@@ -150,32 +164,45 @@ bool checkCocSize(const detail::CocRange& range, const OIIO::ImageSpec& outSpec,
 }
 
 /// Data channels of each output pixel from the input sample nearest its centre (input x = s·j + (s − 1)/2).
-void passThroughDataChannels(const detail::SampleField& field, const OIIO::ROI& region, const std::vector<int>& channels,
-                             float* out)
+void passThroughDataChannels(const detail::SampleField& field, const OIIO::ROI& region,
+                             const std::vector<int>& channels, const detail::OutputPixels& out)
 {
     const int s = field.supersample;
     for (int y = region.ybegin; y < region.yend; ++y)
         for (int x = region.xbegin; x < region.xend; ++x) {
             const size_t sample = field.sampleIndex(x * s + (s - 1) / 2, y * s + (s - 1) / 2);
-            float* pixel = out + (size_t(y - region.ybegin) * size_t(region.width()) + size_t(x - region.xbegin))
-                                     * size_t(field.channels);
+            float* pixel = out.pixel(region, x, y);
             for (int c : channels)
                 pixel[c] = field.values[sample * size_t(field.channels) + size_t(c)];
         }
 }
 
-bool writeRegion(OIIO::ImageBuf& dst, const OIIO::ImageSpec& outSpec, const OIIO::ROI& region,
-                 const std::vector<float>& pixels)
+/// dst ready to receive the region: allocated from outSpec when empty (uninitialised pixels when the region
+/// covers it all, since every channel of every pixel is then written), else checked to hold the region.
+bool prepareDestination(OIIO::ImageBuf& dst, const OIIO::ImageSpec& outSpec, const OIIO::ROI& region)
 {
-    if (!dst.initialized())
-        dst.reset(outSpec);
-    else if (dst.nchannels() != outSpec.nchannels || !dst.roi().contains(region)) {
-        dst.errorfmt("dst ({} channels, {}x{}) cannot hold the defocused region ({} channels, {}x{})",
-                     dst.nchannels(), dst.spec().width, dst.spec().height, outSpec.nchannels, region.width(),
-                     region.height());
-        return false;
+    if (!dst.initialized()) {
+        dst.reset(outSpec, region == outSpec.roi() ? OIIO::InitializePixels::No : OIIO::InitializePixels::Yes);
+        return true;
     }
-    return dst.set_pixels(region, OIIO::TypeFloat, pixels.data());
+    if (dst.nchannels() == outSpec.nchannels && dst.roi().contains(region))
+        return true;
+    dst.errorfmt("dst ({} channels, {}x{}) cannot hold the defocused region ({} channels, {}x{})", dst.nchannels(),
+                 dst.spec().width, dst.spec().height, outSpec.nchannels, region.width(), region.height());
+    return false;
+}
+
+/// Where the scatter writes: straight into dst when its pixels are float in memory and are not the samples
+/// being read (dst may be src), else into `staging`, copied into dst afterwards.
+detail::OutputPixels outputPixels(OIIO::ImageBuf& dst, const OIIO::ROI& region, const detail::SampleField& field,
+                                  std::vector<float>& staging)
+{
+    const size_t channels = size_t(dst.nchannels());
+    if (hasFloatPixels(dst) && dst.localpixels() != static_cast<const void*>(field.values))
+        return {static_cast<float*>(dst.pixeladdr(region.xbegin, region.ybegin)), channels,
+                size_t(dst.scanline_stride()) / sizeof(float)};
+    staging.resize(region.npixels() * channels);
+    return {staging.data(), channels, size_t(region.width()) * channels};
 }
 
 /// The output pixels to compute: `roi` within the output's data window (empty when they do not meet), all channels.
@@ -216,7 +243,7 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
         dst.errorfmt("{}", error);
         return false;
     }
-    const OIIO::ImageSpec inSpec = src.spec();  // src may be dst: nothing below reads it again
+    const OIIO::ImageSpec inSpec = src.spec();  // src may be dst, which is written in place of it below
     const detail::DepthToCoc coc{&lens, findDepthChannel(inSpec, options.depthChannel, &error), inSpec.full_width};
     if (coc.depthChannel < 0) {
         dst.errorfmt("{}", error);
@@ -233,24 +260,24 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
     }
 
     OIIO::Timer scatterTimer;
-    detail::assignKernels(field, coc, banks.groups, nthreads);
+    detail::assignLevels(field, coc, banks.groups, nthreads);
     detail::ScatterJob job;
     job.field = &field;
     job.groups = &banks.groups;
     job.region = outputRegion(roi, outSpec);
-    job.outputChannels = outSpec.nchannels;
     job.normalize = options.normalize;
     job.progress = options.progress;
     job.nthreads = nthreads;
-    std::vector<float> pixels(job.region.npixels() * size_t(outSpec.nchannels), 0.0f);
-    detail::scatter(job, pixels.data());
-    passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel), pixels.data());
-    const double scatterSeconds = scatterTimer();
-
-    if (options.stats)
-        recordStats(banks, range, scatterSeconds, *options.stats);
-    if (!writeRegion(dst, outSpec, job.region, pixels))
+    std::vector<float> staging;
+    if (!prepareDestination(dst, outSpec, job.region))
         return false;
+    job.out = outputPixels(dst, job.region, field, staging);
+    detail::scatter(job);
+    passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel), job.out);
+    if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))
+        return false;
+    if (options.stats)
+        recordStats(banks, range, scatterTimer(), *options.stats);
     if (options.progress)
         options.progress(1.0f);
     return true;

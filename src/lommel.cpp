@@ -17,10 +17,6 @@ constexpr double kPi = 3.14159265358979323846;
 /// Terms of a Lommel series below this (relative to the O(1) sum) no longer change a double.
 constexpr double kNegligibleTerm = 1e-18;
 
-/// Below this defocus the V-series' factor (2/u)² multiplies a bracket of size u²: the V-series loses
-/// log10(4/u²) digits to cancellation, and the quadrature is smooth and cheap there instead.
-constexpr double kSmallDefocus = 1.0;
-
 /// Σ_s (−1)^s r^(power + 2s) J_(order + 2s)(v), with J from `j`: the common shape of eq. 15 and of
 /// Born & Wolf's V-series (§8.8), where r = u/v or v/u. `power` differs from `order` where a factor r is divided out.
 double alternatingBesselSum(int order, int power, double r, const std::vector<double>& j)
@@ -171,11 +167,12 @@ double intensity(double u, double v)
 {
     u = std::abs(u);  // I(−u, v) = I(u, v): the Fresnel integral is conjugated
     v = std::abs(v);
+    // Either way every term is bounded by |J_n(v)|, and the sums run until J_n(v) vanishes past n ≈ v, so
+    // they converge even on the geometric edge v = u. Near focus the V-series stays accurate too: there
+    // (2/u)² multiplies (V1 − sin φ)² ≈ u²/4, which has no cancellation.
     if (v >= u)
-        return intensityFromU(u, v);  // |u/v| ≤ 1: every term of eq. 15 is bounded by |J_n(v)|
-    if (u < kSmallDefocus)
-        return intensityByQuadrature(u, v);
-    return intensityFromV(u, v);  // |v/u| < 1
+        return intensityFromU(u, v);  // |u/v| ≤ 1
+    return intensityFromV(u, v);      // |v/u| < 1
 }
 
 }  // namespace focus::lommel

@@ -97,25 +97,29 @@ PsfBank PsfBank::build(std::shared_ptr<const Psf> psf, double minCocRadius_px, d
     return bank;
 }
 
-std::array<PsfBank::Entry, 2> PsfBank::lookup(double cocRadius_px, int phaseX, int phaseY) const
+PsfBank::Location PsfBank::locate(double cocRadius_px) const
 {
     const std::vector<double>& radii = impl_->levelRadii_px;
-    // radii[above − 1] ≤ cocRadius_px < radii[above]; outside the ladder the end table serves.
+    // radii[above − 1] ≤ cocRadius_px < radii[above]; outside the ladder the end level serves.
     const size_t above = size_t(std::upper_bound(radii.begin(), radii.end(), cocRadius_px) - radii.begin());
-    auto only = [&](size_t level) {
-        return std::array<Entry, 2>{{{&impl_->table(level, phaseX, phaseY), 1.0f}, {}}};
-    };
     if (above == 0)
-        return only(0);
+        return {0, 0.0f};
     if (above == radii.size())
-        return only(radii.size() - 1);
+        return {int(radii.size()) - 1, 0.0f};
     const double t = (cocRadius_px - radii[above - 1]) / (radii[above] - radii[above - 1]);
     if (impl_->interpolation == TableInterpolation::Nearest)
-        return only(t <= 0.5 ? above - 1 : above);
+        return {int(t <= 0.5 ? above - 1 : above), 0.0f};
     // Eq. 22 with h blended between the two nearest tables, weights (1 − t, t).
-    const float upper = float(t);
-    return {{{&impl_->table(above - 1, phaseX, phaseY), 1.0f - upper},
-             {&impl_->table(above, phaseX, phaseY), upper}}};
+    return {int(above) - 1, float(t)};
+}
+
+std::array<PsfBank::Entry, 2> PsfBank::lookup(double cocRadius_px, int phaseX, int phaseY) const
+{
+    const Location at = locate(cocRadius_px);
+    std::array<Entry, 2> entries{{{&table(at.level, phaseX, phaseY), 1.0f - at.upperWeight}, {}}};
+    if (at.upperWeight > 0.0f)
+        entries[1] = {&table(at.level + 1, phaseX, phaseY), at.upperWeight};
+    return entries;
 }
 
 int PsfBank::levelCount() const { return int(impl_->levelRadii_px.size()); }

@@ -8,6 +8,7 @@
 
 #include "detail/pixel_integration.h"
 #include "detail/psf_kinds.h"
+#include "detail/srgb.h"
 #include "focus/image_io.h"
 
 namespace focus::detail {
@@ -58,17 +59,21 @@ struct KernelLevel {
     }
 };
 
-/// sRGB-encoded files (PNG, JPEG, …) hold encoded values; the kernel needs light.
-float srgbToLinear(float encoded)
+/// Whether the file holds sRGB-encoded values rather than light: as focus::defaultColorSpaceForFile decides
+/// without a config, by its oiio:ColorSpace, else integer formats (PNG, JPEG, …) are sRGB and float ones linear.
+bool isSrgbEncoded(const OIIO::ImageBuf& image)
 {
-    return encoded <= 0.04045f ? encoded / 12.92f : std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+    const std::string colorSpace = image.spec().get_string_attribute("oiio:ColorSpace");
+    if (!colorSpace.empty())
+        return OIIO::Strutil::iequals(colorSpace, "sRGB");
+    return !image.nativespec().format.is_floating_point();
 }
 
 /// The image's luminance (Rec. 709 weights, or its only channel), in linear light, negatives clipped.
 KernelLevel luminanceOf(const OIIO::ImageBuf& image)
 {
     const OIIO::ImageSpec& spec = image.spec();
-    const bool encoded = OIIO::Strutil::iequals(spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
+    const bool encoded = isSrgbEncoded(image);
     KernelLevel level{spec.width, spec.height, {}};
     level.value.resize(size_t(spec.width) * size_t(spec.height));
     std::vector<float> pixel(size_t(spec.nchannels));

@@ -11,10 +11,12 @@ namespace focus::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-/// The pattern beyond the geometric edge v = u is kept for this many v: the skirt then holds all but 2.5 % of
-/// the energy 4π at u = 0 (Airy: 1 − J0² − J1² at v = 8π) and less beyond it as u grows (1 % at u = 500).
+/// The pattern beyond the geometric edge v = u is kept for this many v: the support then holds all but 2.5 %
+/// of the energy 4π at u = 0 (Airy: 1 − J0² − J1² at v = 8π), and less is lost as u grows (1.1 % at u = 500,
+/// 0.75 % at u = 2448). PsfBank's normalisation (eq. 24) restores the total.
 constexpr double kSkirt_v = 8.0 * kPi;
-/// Shell width in v: near the geometric edge the rings are 2π wide in v, so ~25 shells per ring.
+/// Shell width in v: near the geometric edge the rings are 2π wide in v, so 25 shells (50 samples) per ring;
+/// pixel weights then come within 3e-5 of the peak of a 2-D quadrature (psf_test, u = 15).
 constexpr double kShellWidth_v = 0.25;
 
 class LommelPsf final : public RadialPsf {

@@ -6,20 +6,28 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
 
+#include "detail/srgb.h"
 #include "focus/lommel.h"
 
 namespace focus {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMarginLeft = 48, kMarginRight = 16, kMarginTop = 16, kMarginBottom = 36;
+constexpr int kMarginLeft = 48, kMarginRight = 20, kMarginTop = 24, kMarginBottom = 44;
 constexpr int kMinPlotSide = 16;
 constexpr int kFontSize = 14;
 constexpr double kIntensityTick = 0.2;
 
-const float kWhite[3] = {1.0f, 1.0f, 1.0f};
-const float kAxis[3] = {0.0f, 0.0f, 0.0f};
-const float kGrid[3] = {0.85f, 0.85f, 0.85f};
+/// Colours are written in linear light, like every image on the stack: writing the plot to PNG encodes it to
+/// sRGB again, so the palette below is given in sRGB and decoded once.
+std::vector<float> linearFromSrgb(float r, float g, float b)
+{
+    return {detail::srgbToLinear(r), detail::srgbToLinear(g), detail::srgbToLinear(b)};
+}
+
+const std::vector<float> kWhite = {1.0f, 1.0f, 1.0f};
+const std::vector<float> kAxis = {0.0f, 0.0f, 0.0f};
+const std::vector<float> kGrid = linearFromSrgb(0.85f, 0.85f, 0.85f);
 
 void drawAxes(OIIO::ImageBuf& dst, const LommelPlotLayout& layout)
 {
@@ -45,30 +53,42 @@ void drawCurve(OIIO::ImageBuf& dst, const LommelPlotLayout& layout, double u, co
     for (int x = layout.left + 1; x <= layout.right; ++x) {
         const double v = layout.vmax * (x - layout.left) / double(layout.right - layout.left);
         const int y = layout.row(lommel::intensity(u, v));
-        OIIO::ImageBufAlgo::render_line(dst, lastX, lastY, x, y, colour, true);
+        // Each segment skips its first point, the last one's end, but for the first, which is v = 0.
+        OIIO::ImageBufAlgo::render_line(dst, lastX, lastY, x, y, colour, x > layout.left + 1);
         lastX = x;
         lastY = y;
     }
 }
 
-/// Labels and legend, drawn only when OIIO finds a font: the plot is complete without them.
+/// Labels and legend, drawn only when OIIO finds a font: the plot is complete without them. OIIO's default
+/// font is often not installed where DejaVu (Debian's default) is.
 void drawLabels(OIIO::ImageBuf& dst, const LommelPlotLayout& layout, const std::vector<double>& u)
 {
     namespace IBA = OIIO::ImageBufAlgo;
     const int textRow = layout.bottom + 4 + kFontSize;
-    if (!IBA::render_text(dst, layout.right, textRow, "v", kFontSize, "", kAxis, IBA::TextAlignX::Right)) {
-        dst.geterror();  // no font: clear the error, keep the plot
-        return;
+    const char* font = nullptr;
+    for (const char* candidate : {"", "DejaVuSans"}) {
+        if (IBA::render_text(dst, layout.column(0.5 * layout.vmax), textRow + kFontSize, "v", kFontSize, candidate,
+                             kAxis, IBA::TextAlignX::Center)) {
+            font = candidate;
+            break;
+        }
+        dst.geterror();  // clear it: a missing font is not a failed plot
     }
+    if (!font)
+        return;
     for (int k = 1; k * kPi <= layout.vmax; ++k)
-        IBA::render_text(dst, layout.column(k * kPi), textRow, OIIO::Strutil::sprintf("%d\xcf\x80", k), kFontSize,
-                         "", kAxis, IBA::TextAlignX::Center);
+        IBA::render_text(dst, layout.column(k * kPi), textRow,
+                         k == 1 ? std::string("pi") : OIIO::Strutil::sprintf("%dpi", k), kFontSize, font, kAxis,
+                         IBA::TextAlignX::Center);
     for (int k = 0; k * kIntensityTick <= 1.0 + 1e-9; ++k)
-        IBA::render_text(dst, layout.left - 6, layout.row(k * kIntensityTick), OIIO::Strutil::sprintf("%.1f", k * kIntensityTick),
-                         kFontSize, "", kAxis, IBA::TextAlignX::Right, IBA::TextAlignY::Center);
+        IBA::render_text(dst, layout.left - 6, layout.row(k * kIntensityTick),
+                         OIIO::Strutil::sprintf("%.1f", k * kIntensityTick), kFontSize, font, kAxis,
+                         IBA::TextAlignX::Right, IBA::TextAlignY::Center);
+    IBA::render_text(dst, layout.left, layout.top - 8, "I(u,v) / I0", kFontSize, font, kAxis);
     for (size_t i = 0; i < u.size(); ++i) {
         const int y = layout.top + kFontSize * int(i + 1);
-        IBA::render_text(dst, layout.right - 4, y, OIIO::Strutil::sprintf("u = %.4g", u[i]), kFontSize, "",
+        IBA::render_text(dst, layout.right - 4, y, OIIO::Strutil::sprintf("u = %.4g", u[i]), kFontSize, font,
                          lommelPlotColour(i), IBA::TextAlignX::Right);
     }
 }
@@ -102,7 +122,7 @@ std::vector<float> lommelPlotColour(size_t index)
                                        {0.85f, 0.50f, 0.00f}, {0.55f, 0.15f, 0.70f}, {0.00f, 0.60f, 0.65f},
                                        {0.85f, 0.20f, 0.60f}, {0.45f, 0.35f, 0.10f}};
     const float* c = palette[index % (sizeof(palette) / sizeof(palette[0]))];
-    return {c[0], c[1], c[2]};
+    return linearFromSrgb(c[0], c[1], c[2]);
 }
 
 bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height)

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <random>
+#include <thread>
 
 #include "test_support.h"
 
@@ -375,7 +376,7 @@ TEST(Defocus, FrontObjectOverBackPlaneStaysInRange)
                               : std::array<float, 4>{0.2f, 0.3f, 0.4f, 0.5f};
     };
     auto depth = [&](int x, int y) { return float(inObject(x, y) ? zFront : zBack); };
-    const OIIO::ImageBuf dst = defocused(makeScene(W, W, rgba, depth), optionsFor(focus::PsfKind::Lommel));
+    const OIIO::ImageBuf dst = defocused(makeScene(W, W, rgba, depth), optionsFor(focus::PsfKind::Airy));
     for (int y = 0; y < W; ++y)
         for (int x = 0; x < W; ++x) {
             for (int ch = 0; ch < 4; ++ch)
@@ -527,6 +528,25 @@ TEST(Defocus, DataChannelNames)
         EXPECT_TRUE(focus::isDataChannel(name)) << name;
     for (const char* name : {"R", "G", "B", "A", "diffuse.R", "Y", "rgba.A"})
         EXPECT_FALSE(focus::isDataChannel(name)) << name;
+}
+
+TEST(Defocus, ProgressRunsFromZeroToOneOnTheCallingThread)
+{
+    focus::DefocusOptions options = optionsFor(focus::PsfKind::Disc);
+    std::vector<float> reports;
+    std::vector<std::thread::id> threads;
+    options.progress = [&](float done) {
+        reports.push_back(done);
+        threads.push_back(std::this_thread::get_id());
+    };
+    OIIO::ImageBuf dst;
+    ASSERT_TRUE(focus::defocus(dst, layeredScene(64, 96, 1), testLens(), options, {}, 4)) << dst.geterror();
+    ASSERT_GE(reports.size(), 2u);
+    EXPECT_EQ(reports.front(), 0.0f);
+    EXPECT_EQ(reports.back(), 1.0f);
+    EXPECT_TRUE(std::is_sorted(reports.begin(), reports.end()));
+    for (std::thread::id id : threads)
+        EXPECT_EQ(id, std::this_thread::get_id());
 }
 
 TEST(Defocus, StatsDescribeTheRun)

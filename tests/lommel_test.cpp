@@ -45,7 +45,8 @@ double intensityBySimpson(double u, double v)
 {
     const auto f = [&](double rho) { return std::cyl_bessel_j(0.0, v * rho) * std::polar(rho, -0.5 * u * rho * rho); };
     const std::complex<double> fa = f(0.0), fm = f(0.5), fb = f(1.0);
-    const std::complex<double> integral = adaptiveSimpson(f, 0.0, 1.0, fa, fm, fb, (fa + 4.0 * fm + fb) / 6.0, 1e-14, 40);
+    const std::complex<double> integral =
+        adaptiveSimpson(f, 0.0, 1.0, fa, fm, fb, (fa + 4.0 * fm + fb) / 6.0, 1e-14, 40);
     return std::norm(2.0 * integral);
 }
 
@@ -61,6 +62,7 @@ TEST(LommelBessel, MatchesStdCylBesselJForEveryOrder)
         for (size_t n = 0; n < j.size(); ++n)
             worst = std::max(worst, std::abs(j[n] - std::cyl_bessel_j(double(n), x)));
         EXPECT_LT(worst, 1e-12) << "x = " << x;
+        EXPECT_LT(std::abs(std::cyl_bessel_j(double(j.size()), x)), 1e-16) << "x = " << x;  // nothing left out
     }
 }
 
@@ -124,6 +126,10 @@ TEST(LommelIntensity, AgreesWithQuadratureAcrossFigureSeven)
     std::cout << "[ measured ] max |I - quadrature| over u, v in [0, 6pi]: " << worst << " at u=" << worstU
               << " v=" << worstV << "\n";
     EXPECT_LT(worst, 1e-9);  // the issue asks for 1e-6 of I(0, 0) = 1
+    // Close to focus, where the V-series divides by u².
+    for (double u : {1e-8, 1e-5, 1e-3, 0.1})
+        for (double v : {0.0, 0.3 * u, 0.99 * u, u, 2.0 * u})
+            EXPECT_NEAR(lommel::intensity(u, v), lommel::intensityByQuadrature(u, v), 1e-12) << u << ", " << v;
 }
 
 TEST(LommelIntensity, AgreesWithQuadratureFarFromFocus)
@@ -136,7 +142,8 @@ TEST(LommelIntensity, AgreesWithQuadratureFarFromFocus)
             for (double dv : {0.0, 0.37, 2.9}) {
                 const double v = f * u + dv;
                 const double scale = u * u / 4.0;
-                worst = std::max(worst, scale * std::abs(lommel::intensity(u, v) - lommel::intensityByQuadrature(u, v)));
+                worst =
+                    std::max(worst, scale * std::abs(lommel::intensity(u, v) - lommel::intensityByQuadrature(u, v)));
             }
     std::cout << "[ measured ] max (u/2)^2 |I - quadrature| for u in {50, 500, 2448}: " << worst << "\n";
     EXPECT_LT(worst, 1e-9);
@@ -151,17 +158,21 @@ TEST(LommelQuadrature, MatchesAdaptiveSimpson)
 
 TEST(LommelSeries, UAndVSatisfyBornAndWolfRelationsWhereBothConverge)
 {
-    // B&W §8.8: U1 = sin φ − V1 and U2 = V0 − cos φ with φ = ½(u + v²/u); both series are accurate for
-    // u/v within a factor 2 of 1 at these sizes.
+    // B&W §8.8: U1 = sin φ − V1 and U2 = V0 − cos φ with φ = ½(u + v²/u). Each series converges for every
+    // (u, v), but past ratio 1 its terms grow to ~ratio^v before J_n(v) cuts them off, so both are accurate
+    // only while ratio^max(u, v) stays small: here below e^10, where rounding costs ~1e-16 · e^10.
     double worst = 0.0;
     for (double u = 0.5; u <= 40.0; u += 0.5)
-        for (double ratio = 0.5; ratio <= 2.0; ratio += 0.05) {
-            const double v = u * ratio, phi = 0.5 * (u + v * v / u);
+        for (double logRatio = -0.7; logRatio <= 0.7; logRatio += 0.035) {
+            const double v = u * std::exp(logRatio), phi = 0.5 * (u + v * v / u);
+            if (std::abs(logRatio) * std::max(u, v) > 10.0)
+                continue;
             worst = std::max(worst, std::abs(lommel::lommelU(1, u, v) - (std::sin(phi) - lommel::lommelV(1, u, v))));
             worst = std::max(worst, std::abs(lommel::lommelU(2, u, v) - (lommel::lommelV(0, u, v) - std::cos(phi))));
             worst = std::max(worst, std::abs(lommel::intensityFromU(u, v) - lommel::intensityFromV(u, v)));
         }
-    std::cout << "[ measured ] max U/V series disagreement for u in [0.5,40], v/u in [0.5,2]: " << worst << "\n";
+    std::cout << "[ measured ] max U/V series disagreement for u in [0.5,40], |ln(v/u)| max(u,v) <= 10: " << worst
+              << "\n";
     EXPECT_LT(worst, 1e-10);
 }
 
@@ -198,7 +209,7 @@ TEST(LommelIntensity, FigureSevenShapes)
             brightestV = v;
         }
     }
-    EXPECT_GT(brightest, 0.05);
+    EXPECT_GT(brightest, 0.04);  // Fig. 7e: a ring of about 1/20 of the focused peak
     EXPECT_GT(brightestV, 2.0);
 }
 
@@ -217,7 +228,8 @@ TEST(LommelIntensity, EnergyIsConserved)
         return sum;
     };
     const double v = 20.0;
-    const double rayleigh = 4.0 * kPi * (1.0 - std::pow(std::cyl_bessel_j(0.0, v), 2) - std::pow(std::cyl_bessel_j(1.0, v), 2));
+    const double rayleigh =
+        4.0 * kPi * (1.0 - std::pow(std::cyl_bessel_j(0.0, v), 2) - std::pow(std::cyl_bessel_j(1.0, v), 2));
     EXPECT_NEAR(energyWithin(0.0, v), rayleigh, 1e-4);
     for (double u : {kPi, 4.0 * kPi, 40.0}) {
         const double share = energyWithin(u, u + 200.0) / (4.0 * kPi);

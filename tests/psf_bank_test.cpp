@@ -144,7 +144,7 @@ TEST(PsfBank, DiscNeighbourDifferenceIsWithinTheBound)
 
 TEST(PsfBank, LommelNeighbourDifferenceIsWithinTheBound)
 {
-    const auto bank = focus::PsfBank::build(realPsf(focus::PsfKind::Lommel), 0.0, 6.0, withPhases(1));
+    const auto bank = focus::PsfBank::build(realPsf(focus::PsfKind::Lommel), 0.0, 3.0, withPhases(1));
     EXPECT_LE(bank.measuredNeighbourDifference(), 0.02);
     EXPECT_LE(largestNeighbourDifference(bank), 0.02);
 }

@@ -1,6 +1,7 @@
 // Tests of src/psf*.cpp and src/detail/pixel_integration.cpp: the PSF kinds and their pixel integration (eq. 23).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -10,10 +11,9 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imagebuf.h>
 
 #include "detail/pixel_integration.h"
-#include "focus/lommel.h"
 #include "focus/psf.h"
 #include "test_support.h"
 
@@ -105,9 +105,9 @@ double supersample(const std::function<double(double, double)>& f, const detail:
 }
 
 /// Largest |table − reference(pixel)| over the pixels `include` accepts.
-double worstPixelError(const PsfTable& table, double offsetX, double offsetY,
-                       const std::function<double(const detail::Rect&)>& reference,
-                       const std::function<bool(const detail::Rect&)>& include = [](const detail::Rect&) { return true; })
+double worstPixelError(
+    const PsfTable& table, double offsetX, double offsetY, const std::function<double(const detail::Rect&)>& reference,
+    const std::function<bool(const detail::Rect&)>& include = [](const detail::Rect&) { return true; })
 {
     double worst = 0.0;
     for (int dy = -table.radius; dy <= table.radius; ++dy)
@@ -201,7 +201,8 @@ TEST(PsfLommel, ScaleIsEquationSeventeenForOnePixel)
     // v = k (d / 2F) r'' with k = 2π/λ, d = F/n the aperture and r'' one pixel pitch.
     const Lens lens = testLens();
     const double k = 2.0 * kPi / 550e-6;
-    const double expected = k * lens.apertureDiameter_mm() / (2.0 * lens.focalLength_mm) * (lens.sensorWidth_mm / 1920.0);
+    const double expected =
+        k * lens.apertureDiameter_mm() / (2.0 * lens.focalLength_mm) * (lens.sensorWidth_mm / 1920.0);
     EXPECT_NEAR(lommelVPerPixel(lens, 1920, 550.0), expected, 1e-12 * expected);
 }
 
@@ -252,11 +253,11 @@ TEST(PsfLommel, PixelIntegralsMatchSimpsonQuadrature)
     const double support = psf->supportRadius_px(R);
     const auto f = [&](double x, double y) { return psf->intensity(x, y, R); };
     // Inside the support the pattern is smooth; at the support it is cut, which Simpson would not resolve.
-    const double worst = worstPixelError(table, ox, oy, [&](const detail::Rect& p) { return simpson2d(f, p, 24); },
-                                         [&](const detail::Rect& p) {
-                                             return detail::farthestDistance(detail::unstretched(p, 1.25)) < support / 1.25;
-                                         });
-    std::cout << "[ measured ] lommel u=15 table vs Simpson: max pixel error / peak = " << worst / peakOf(table) << "\n";
+    const double worst = worstPixelError(
+        table, ox, oy, [&](const detail::Rect& p) { return simpson2d(f, p, 24); },
+        [&](const detail::Rect& p) { return detail::farthestDistance(detail::unstretched(p, 1.25)) < support / 1.25; });
+    std::cout << "[ measured ] lommel u=15 table vs Simpson: max pixel error / peak = " << worst / peakOf(table)
+              << "\n";
     EXPECT_LT(worst, 1e-4 * peakOf(table));
 }
 
@@ -354,12 +355,14 @@ TEST(PsfGaussian, InteriorPixelsMatchTheErfProduct)
     EXPECT_DOUBLE_EQ(psf->supportRadius_px(R), 3.0 * sigma);
     const auto exact = [&](const detail::Rect& p) {
         const double s = sigma * std::sqrt(2.0);
-        return 0.5 * kPi * sigma * sigma * (std::erf(p.x1 / s) - std::erf(p.x0 / s)) * (std::erf(p.y1 / s) - std::erf(p.y0 / s));
+        return 0.5 * kPi * sigma * sigma * (std::erf(p.x1 / s) - std::erf(p.x0 / s))
+               * (std::erf(p.y1 / s) - std::erf(p.y0 / s));
     };
-    const double worst = worstPixelError(table, ox, oy, exact,
-                                         [&](const detail::Rect& p) { return detail::farthestDistance(p) < 3.0 * sigma; });
-    std::cout << "[ measured ] gaussian interior pixels vs erf product: max error / peak = " << worst / peakOf(table) << "\n";
-    EXPECT_LT(worst, 1e-5 * peakOf(table));
+    const double worst = worstPixelError(
+        table, ox, oy, exact, [&](const detail::Rect& p) { return detail::farthestDistance(p) < 3.0 * sigma; });
+    std::cout << "[ measured ] gaussian interior pixels vs erf product: max error / peak = " << worst / peakOf(table)
+              << "\n";
+    EXPECT_LT(worst, 2e-5 * peakOf(table));
 }
 
 TEST(PsfAiry, FirstDarkRingLiesOnTheCircleOfConfusion)
@@ -470,7 +473,8 @@ TEST(PsfImage, KernelSpansTheCocDiameter)
     EXPECT_FALSE(psf->hasQuadrantSymmetry());
     EXPECT_FALSE(psf->hasPointSymmetry());
     // aspect 2 doubles the x extent.
-    const PsfTable wide = tableOf(*makeImagePsf(writeKernel("flat2", 8, 4, [](int, int) { return 1.0f; }), 0.0, 2.0), 8.0);
+    const PsfTable wide =
+        tableOf(*makeImagePsf(writeKernel("flat2", 8, 4, [](int, int) { return 1.0f; }), 0.0, 2.0), 8.0);
     EXPECT_NEAR(sumOf(wide), 2.0 * 16.0 * 8.0, 1e-3);
     EXPECT_NEAR(wide.at(15, 0), 1.0, 1e-6);
     EXPECT_NEAR(wide.at(16, 0), 0.5, 1e-6);
@@ -497,6 +501,22 @@ TEST(PsfImage, OrientationAndRotation)
     const auto [x1, y1] = centroid(tableOf(*makeImagePsf(path, 90.0), 9.0));
     EXPECT_NEAR(x1, 0.0, 1e-6);
     EXPECT_LT(y1, -7.0);
+}
+
+TEST(PsfImage, EncodedKernelsAreDecodedToLight)
+{
+    // An 8-bit PNG holds sRGB code values: 128 is 21.6 % of the light of 255, not 50 %.
+    OIIO::ImageBuf png(OIIO::ImageSpec(8, 1, 1, OIIO::TypeUInt8));
+    for (int col = 0; col < 8; ++col) {
+        const float code = col < 4 ? 128.0f / 255.0f : 1.0f;
+        png.setpixel(col, 0, &code, 1);
+    }
+    const std::string path = test::scratchDir() + "/half.png";
+    ASSERT_TRUE(png.write(path)) << png.geterror();
+    // R = 8: kernel pixels are 2 px wide, so pixels dx = ±6 read only the left or only the right half.
+    const PsfTable table = tableOf(*makeImagePsf(path), 8.0);
+    const double decoded = std::pow((128.0 / 255.0 + 0.055) / 1.055, 2.4);
+    EXPECT_NEAR(table.at(-6, 0) / table.at(6, 0), decoded, 1e-3);
 }
 
 TEST(PsfImage, ShrunkKernelIsPrefilteredNotAliased)

@@ -46,7 +46,8 @@ struct DefocusOptions {
 /// a one-line reason in *error.
 int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, std::string* error);
 
-/// True for channels that are carried through unchanged rather than spread: the depth channel and ids.
+/// True for channels that are carried through unchanged rather than spread: depth (a last component Z, ZBack or
+/// depth: "Z", "depth.Z") and ids ("id", "objectId", "object_id", "mask.ID", cryptomatte layers).
 bool isDataChannel(const std::string& channelName);
 
 /// Signed radius, in output pixels, of the circle of confusion of a sample at planar depth `sceneDepth` (in

@@ -41,8 +41,8 @@ struct PsfParams {
     PsfKind kind = PsfKind::Disc;
     double wavelength_nm = 550.0;  ///< lommel
     int blades = 6;                ///< blades: number of iris blades (≥ 3)
-    double rotation_deg = 0.0;     ///< blades, image: rotation of the iris
-    double roundness = 0.0;        ///< blades: 0 = straight-edged polygon, 1 = circle
+    double rotation_deg = 0.0;     ///< blades, image: counter-clockwise as seen; blades: 0 puts a vertex at +x
+    double roundness = 0.0;        ///< blades: 0 = straight-edged polygon, 1 = circle (radii blend linearly)
     double aspect = 1.0;           ///< width / height of the kernel: anamorphic bokeh (< 1 is taller than wide)
     std::string imagePath;         ///< image: bokeh kernel, its luminance is the intensity
 };
@@ -79,7 +79,9 @@ public:
 /// for a geometric CoC radius R_px (eq. 18; the geometric shadow edge lies at v = u).
 double lommelVPerPixel(const Lens& lens, int imageWidth_px, double wavelength_nm);
 
-/// Builds the PSF. Returns nullptr and sets *error (one line) when the parameters are unusable.
+/// Builds the PSF. Returns nullptr and sets *error (one line) when the parameters are unusable: aspect for
+/// every kind, and those that params.kind reads (wavelength and the lens for lommel, blades and roundness for
+/// blades, a readable kernel with some positive luminance for image).
 std::unique_ptr<Psf> makePsf(const PsfParams& params, const Lens& lens, int imageWidth_px, std::string* error);
 
 }  // namespace focus

@@ -36,6 +36,13 @@ public:
         float weight = 0.0f;
     };
 
+    /// Where a CoC radius falls on the ladder: the table table(level, …) with weight 1 − upperWeight and, when
+    /// upperWeight > 0 (linear interpolation only), table(level + 1, …) with weight upperWeight.
+    struct Location {
+        int level = 0;
+        float upperWeight = 0.0f;
+    };
+
     /// Builds normalised tables (eqs. 23–24) for CoC radii covering [minCocRadius_px, maxCocRadius_px], at
     /// every phase; a quadrant-symmetric kernel integrates phase k and mirrors it for phase P − 1 − k.
     /// Exact zero rings around a table are trimmed, so a table's radius is that of its support.
@@ -45,6 +52,8 @@ public:
     /// The table(s) for a sample of CoC radius cocRadius_px (≥ 0) at sub-pixel phase (phaseX, phaseY): the
     /// nearest level, or the two around it weighted (1 − t, t). Radii outside the ladder get its end level.
     std::array<Entry, 2> lookup(double cocRadius_px, int phaseX = 0, int phaseY = 0) const;
+    /// The same choice of levels and weights as lookup(), without the phase.
+    Location locate(double cocRadius_px) const;
 
     int levelCount() const;
     double levelRadius_px(int level) const;

@@ -20,12 +20,13 @@ struct LommelPlotLayout {
 
 LommelPlotLayout lommelPlotLayout(int width, int height, double vmax);
 
-/// The colour of the curve for the index-th u: saturated, so a curve pixel is never grey like the axes.
+/// The colour of the curve for the index-th u, in linear light: saturated, so a curve pixel is never grey
+/// like the background, grid and axes.
 std::vector<float> lommelPlotColour(size_t index);
 
-/// dst ← a width × height RGB plot on white: axes with ticks every π in v and every 0.2 in I/I0, and one
-/// polyline I(u, v)/I0 per u (eq. 14) in lommelPlotColour(index), with a legend where a font is available.
-/// False with an error on dst for a plot too small to draw, vmax ≤ 0, or no u.
+/// dst ← a width × height RGB float plot (linear light) on white: axes with ticks every π in v and every 0.2
+/// in I/I0, one polyline I(u, v)/I0 per u (eq. 14) in lommelPlotColour(index), and labels and a legend where
+/// OIIO finds a font. False with an error on dst for a plot too small to draw, vmax ≤ 0, or no u.
 bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height);
 
 }  // namespace focus

@@ -6,8 +6,8 @@
 namespace focus {
 
 struct SampleSceneOptions {
-    int width = 480;
-    int height = 270;
+    int width = 960;
+    int height = 540;
     int supersample = 2;          ///< n×n jittered-free grid of colour samples per pixel (depth from the centre)
     double focalLength_mm = 35.0; ///< pinhole camera; with sensorWidth_mm it fixes the field of view
     double sensorWidth_mm = 36.0;

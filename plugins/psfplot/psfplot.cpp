@@ -53,7 +53,7 @@ bool pushPsfPlot(focus::Session& s, const focus::Modifiers& m, const std::vector
 }
 
 focus::CommandRegistrar psfPlotCommand{focus::Command{
-    "--psfplot", "", 0, "Push a plot of the defocused diffraction pattern I(u,v)/I0 against v, one curve per u (Fig. 7)",
+    "--psfplot", "", 0, "Push a plot of the diffraction pattern I(u,v)/I0 against v, one curve per u (Fig. 7)",
     {{"u", "comma-separated defocus values u (default 0,pi,2pi,...,6pi)"},
      {"vmax", "right end of the v axis (default 6pi = 18.85)"},
      {"width", "pixels (default 800)"},

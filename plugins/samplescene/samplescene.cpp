@@ -21,8 +21,8 @@ bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::ve
 
 focus::CommandRegistrar sampleSceneCommand{focus::Command{
     "--samplescene", "", 0, "Push the bundled procedural RGBA+Z+id scene (spheres, floor, wall lights; depth in m)",
-    {{"width", "pixels (default 480)"},
-     {"height", "pixels (default 270)"},
+    {{"width", "pixels (default 960)"},
+     {"height", "pixels (default 540)"},
      {"supersample", "colour samples per pixel along each axis (default 2)"},
      {"focal", "pinhole focal length, mm (default 35)"},
      {"sensor", "film-back width, mm (default 36)"}},

@@ -107,29 +107,36 @@ void fillTable(double support_px, double offsetX_px, double offsetY_px, bool qua
 }
 
 RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
-                                  double step_px)
+                                  double maxStep_px)
 {
     RadialProfile profile;
-    profile.step_px = step_px;
-    profile.shellIntensity.resize(size_t(std::max(1.0, std::ceil(support_px / step_px))));
-    for (size_t k = 0; k < profile.shellIntensity.size(); ++k)
-        profile.shellIntensity[k] = intensity((k + 0.5) * step_px);
+    const size_t shells = size_t(std::max(1.0, std::ceil(support_px / maxStep_px)));
+    profile.step_px = support_px / double(shells);
+    profile.samples.resize(2 * shells + 1);
+    for (size_t j = 0; j < profile.samples.size(); ++j)
+        profile.samples[j] = intensity(0.5 * double(j) * profile.step_px);
     return profile;
 }
 
 double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect)
 {
     // Only the shells between the rectangle's nearest and farthest points change A_rect.
-    const size_t shells = profile.shellIntensity.size();
-    const size_t first = size_t(nearestDistance(rect) / profile.step_px);
-    const size_t last = std::min(shells, size_t(farthestDistance(rect) / profile.step_px) + 1);
+    const double dr = profile.step_px;
+    const size_t first = size_t(nearestDistance(rect) / dr);
+    const size_t last = std::min(profile.shells(), size_t(farthestDistance(rect) / dr) + 1);
     if (first >= last)
         return 0.0;
     double sum = 0.0;
-    double innerArea = discAreaInRect(double(first) * profile.step_px, rect);
+    double innerArea = discAreaInRect(double(first) * dr, rect);
     for (size_t k = first; k < last; ++k) {
-        const double outerArea = discAreaInRect(double(k + 1) * profile.step_px, rect);
-        sum += profile.shellIntensity[k] * (outerArea - innerArea);
+        const double middleArea = discAreaInRect((double(k) + 0.5) * dr, rect);
+        const double outerArea = discAreaInRect(double(k + 1) * dr, rect);
+        const double i0 = profile.samples[2 * k], im = profile.samples[2 * k + 1], i1 = profile.samples[2 * k + 2];
+        // ∫ I dA over the shell with I the parabola through (i0, im, i1) and A the parabola through the
+        // three areas: the shell's mean intensity (Simpson) times its area, plus the correlation of I's
+        // slope with the arc length's (without it the error is I'·L'·dr³/12 per shell).
+        sum += (i0 + 4.0 * im + i1) / 6.0 * (outerArea - innerArea)
+               + (i1 - i0) * (innerArea + outerArea - 2.0 * middleArea) / 3.0;
         innerArea = outerArea;
     }
     return sum;

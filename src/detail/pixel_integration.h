@@ -46,20 +46,25 @@ void makePointTable(PsfTable& table);
 void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
                const std::function<double(const Rect&)>& pixelWeight, PsfTable& table);
 
-/// A radially symmetric intensity as concentric shells of width step_px: shell k spans
-/// [k·step_px, (k+1)·step_px] and carries the intensity at its mid-radius. Zero beyond the last shell.
+/// A radially symmetric intensity sampled at the edges and mid-radii of concentric shells of width step_px:
+/// samples[j] = I(j · step_px / 2), so shell k spans samples 2k … 2k + 2. Zero beyond the last shell.
 struct RadialProfile {
     double step_px = 1.0;
-    std::vector<double> shellIntensity;
+    std::vector<double> samples;
+
+    size_t shells() const { return samples.size() / 2; }
 };
 
-/// Samples intensity(r) at the mid-radius of each shell of width step_px out to support_px.
+/// The profile of intensity(r) out to support_px in shells of equal width at most maxStep_px.
 RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
-                                  double step_px);
+                                  double maxStep_px);
 
-/// ∫∫_rect I(√(x² + y²)) dx dy for the profile I: eq. 23's h = ∫ I(r) · arclen_rect(r) dr, taken shell by shell
-/// as Σ_k I_k · [A_rect(r_k+1) − A_rect(r_k)] with A_rect the exact disc ∩ rect area (dA/dr = arclen). Exact
-/// for a shell-wise constant I, so rings finer than a pixel are integrated, never point-sampled.
+/// ∫∫_rect I(√(x² + y²)) dx dy for the profile I: eq. 23's h = ∫ I(r) dA_rect(r), where A_rect(r) is the exact
+/// area of rect ∩ the disc of radius r (its derivative is the arc length of the circle inside the pixel).
+/// Shell by shell, I is the parabola through its three samples and A_rect is evaluated exactly at the same
+/// radii: the shells' areas add up to the pixel's exact share of the support, the circle's kinks (where it
+/// touches a side or a corner of the pixel) enter only one shell's small slope correction, and rings finer
+/// than a pixel are integrated, never point-sampled.
 double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect);
 
 }  // namespace focus::detail

@@ -14,19 +14,22 @@ namespace {
 constexpr int kBandRows = 16;
 
 /// Accumulators of one band of output rows: per group, one plane of eq. 22 numerators per channel and, when
-/// normalising, one plane for the common denominator Σh.
+/// normalising, one plane for the common denominator Σh. The storage is the calling thread's, reused from band
+/// to band so that the scatter does not fault in fresh pages for every band.
 class Band {
 public:
     Band(const OIIO::ROI& region, int band, int planes)
         : x0(region.xbegin), x1(region.xend), y0(region.ybegin + band * kBandRows),
-          y1(std::min(region.yend, y0 + kBandRows)), planeStride_(size_t(y1 - y0) * size_t(x1 - x0)),
-          data_(planeStride_ * size_t(planes), 0.0f)
+          y1(std::min(region.yend, y0 + kBandRows)), planeStride_(size_t(y1 - y0) * size_t(x1 - x0))
     {
+        thread_local std::vector<float> storage;
+        storage.assign(planeStride_ * size_t(planes), 0.0f);
+        data_ = storage.data();
     }
 
-    float* at(int plane, int x, int y)
+    float* at(int plane, int x, int y) const
     {
-        return data_.data() + size_t(plane) * planeStride_ + size_t(y - y0) * size_t(x1 - x0) + size_t(x - x0);
+        return data_ + size_t(plane) * planeStride_ + size_t(y - y0) * size_t(x1 - x0) + size_t(x - x0);
     }
     size_t planeStride() const { return planeStride_; }
 
@@ -34,19 +37,35 @@ public:
 
 private:
     size_t planeStride_;
-    std::vector<float> data_;
+    float* data_ = nullptr;
 };
 
-/// First plane of each group, and the total number of planes.
-std::vector<int> planeBases(const std::vector<ChannelGroup>& groups, bool normalize, int* planes)
-{
-    std::vector<int> bases;
-    *planes = 0;
-    for (const ChannelGroup& g : groups) {
-        bases.push_back(*planes);
-        *planes += int(g.channels.size()) + (normalize ? 1 : 0);
+/// What every band needs about the groups: where their planes start and how their kernels behave.
+struct GroupLayout {
+    std::vector<int> firstPlane;
+    std::vector<uint8_t> rotatesInFront;  ///< the kernel lacks point symmetry
+    int planes = 0;
+    size_t widestGroup = 0;
+
+    GroupLayout(const std::vector<ChannelGroup>& groups, bool normalize)
+    {
+        for (const ChannelGroup& g : groups) {
+            firstPlane.push_back(planes);
+            planes += int(g.channels.size()) + (normalize ? 1 : 0);
+            rotatesInFront.push_back(!g.bank->psf().hasPointSymmetry());
+            widestGroup = std::max(widestGroup, g.channels.size());
+        }
     }
-    return bases;
+};
+
+/// The table a sample at input (x, y) spreads with at `level`: its sub-pixel phase's, or, rotated (in front of
+/// focus, kernel without point symmetry), the mirrored phase's, which spreadTable reads reversed:
+/// T'_o(d) = T_{−o}(−d).
+const PsfTable& sampleTable(const PsfBank& bank, int level, int x, int y, bool rotated)
+{
+    const int P = bank.subpixelPhases();
+    const int phaseX = x - floorDiv(x, P) * P, phaseY = y - floorDiv(y, P) * P;
+    return rotated ? bank.table(level, P - 1 - phaseX, P - 1 - phaseY) : bank.table(level, phaseX, phaseY);
 }
 
 template <bool Reversed>
@@ -56,7 +75,7 @@ void addScaledRow(float* acc, const float* row, int n, float scale)
         acc[i] += (Reversed ? row[-i] : row[i]) * scale;
 }
 
-/// One table of one sample (output pixel jx, jy) into the band: plane p gains table · scales[p].
+/// One table of one sample (output pixel jx, jy) into the band: plane firstPlane + p gains table · scales[p].
 void spreadTable(const PsfTable& t, bool reversed, int jx, int jy, const float* scales, int planes, int firstPlane,
                  Band& band)
 {
@@ -70,8 +89,7 @@ void spreadTable(const PsfTable& t, bool reversed, int jx, int jy, const float* 
     for (int dy = dyLo; dy <= dyHi; ++dy) {
         float* acc = band.at(firstPlane, jx + dxLo, jy + dy);
         if (reversed) {
-            // T'_o(d) = T_{−o}(−d): row −dy read backwards from column −dxLo (the caller chose phase −o).
-            const float* row = &t.weights[size_t(r - dy) * w + size_t(r - dxLo)];
+            const float* row = &t.weights[size_t(r - dy) * w + size_t(r - dxLo)];  // row −dy, from column −dxLo
             for (int p = 0; p < planes; ++p)
                 addScaledRow<true>(acc + p * band.planeStride(), row, n, scales[p]);
         } else {
@@ -82,68 +100,68 @@ void spreadTable(const PsfTable& t, bool reversed, int jx, int jy, const float* 
     }
 }
 
+/// One sample's terms of eq. 22 in one group: h · f for each channel and h for the denominator, with h the
+/// table(s) of its level (weighted 1 − u and u when interpolating linearly).
+void spreadSample(const ScatterJob& job, const GroupLayout& layout, size_t g, const SampleLevel& at, int ix, int iy,
+                  bool inFront, const float* values, std::vector<float>& scales, Band& band)
+{
+    const ChannelGroup& group = (*job.groups)[g];
+    const int s = job.field->supersample;
+    const bool rotated = inFront && layout.rotatesInFront[g];
+    const int planes = int(group.channels.size()) + (job.normalize ? 1 : 0);
+    const float weights[2] = {1.0f - at.upperWeight, at.upperWeight};
+    for (int e = 0; e < 2; ++e) {
+        if (weights[e] == 0.0f)
+            continue;
+        for (size_t c = 0; c < group.channels.size(); ++c)
+            scales[c] = weights[e] * values[group.channels[c]];
+        scales[group.channels.size()] = weights[e];  // the denominator's h
+        const PsfTable& t = sampleTable(*group.bank, at.level + e, ix, iy, rotated);
+        spreadTable(t, rotated, floorDiv(ix, s), floorDiv(iy, s), scales.data(), planes, layout.firstPlane[g], band);
+    }
+}
+
 /// Eq. 22's numerators and denominators of every sample that reaches the band. Samples are visited in the
 /// input's scan order, so each pixel sums its terms in the same order however the output is banded: the
 /// result does not depend on the number of threads.
-void accumulateBand(const ScatterJob& job, const std::vector<int>& bases, Band& band)
+void accumulateBand(const ScatterJob& job, const GroupLayout& layout, Band& band)
 {
     const SampleField& f = *job.field;
-    const std::vector<ChannelGroup>& groups = *job.groups;
+    const size_t groupCount = job.groups->size();
+    if (groupCount == 0)
+        return;
     const int s = f.supersample, reach = f.maxTableRadius;
     const int iy0 = std::max(f.window.ybegin, (band.y0 - reach) * s);
     const int iy1 = std::min(f.window.yend, (band.y1 + reach) * s);
     const int ix0 = std::max(f.window.xbegin, (band.x0 - reach) * s);
     const int ix1 = std::min(f.window.xend, (band.x1 + reach) * s);
-    const size_t groupCount = groups.size();
-    std::vector<uint8_t> rotatesInFront;
-    size_t widest = 0;
-    for (const ChannelGroup& g : groups) {
-        rotatesInFront.push_back(!g.bank->psf().hasPointSymmetry());
-        widest = std::max(widest, g.channels.size());
-    }
-    std::vector<float> scales(widest + 1);
-    for (int iy = iy0; iy < iy1; ++iy) {
-        const int jy = floorDiv(iy, s);
+    std::vector<float> scales(layout.widestGroup + 1);
+    for (int iy = iy0; iy < iy1; ++iy)
         for (int ix = ix0; ix < ix1; ++ix) {
             const size_t sample = f.sampleIndex(ix, iy);
-            const SampleKernel* kernels = &f.kernels[sample * groupCount];
-            if (groupCount == 0 || kernels[0].skipped())
+            const SampleLevel* levels = &f.levels[sample * groupCount];
+            if (levels[0].level < 0)
                 continue;
-            const float* values = &f.values[sample * size_t(f.channels)];
-            const int jx = floorDiv(ix, s);
-            for (size_t g = 0; g < groupCount; ++g) {
-                const std::vector<int>& channels = groups[g].channels;
-                const bool reversed = f.inFront[sample] && rotatesInFront[g];
-                for (int e = 0; e < 2; ++e) {
-                    const float weight = kernels[g].weight[e];
-                    if (weight == 0.0f)
-                        continue;
-                    for (size_t c = 0; c < channels.size(); ++c)
-                        scales[c] = weight * values[channels[c]];
-                    scales[channels.size()] = weight;  // the denominator's h
-                    const int planes = int(channels.size()) + (job.normalize ? 1 : 0);
-                    spreadTable(*kernels[g].table[e], reversed, jx, jy, scales.data(), planes, bases[g], band);
-                }
-            }
+            const float* values = f.values + sample * size_t(f.channels);
+            for (size_t g = 0; g < groupCount; ++g)
+                spreadSample(job, layout, g, levels[g], ix, iy, f.inFront[sample], values, scales, band);
         }
-    }
 }
 
-/// The band's pixels into `out`: numerators over the denominator (eq. 22), or the numerators themselves.
+/// The band's pixels into job.out: numerators over the denominator (eq. 22), or the numerators themselves.
 /// A pixel no sample reached (denominator 0) is 0.
-void resolveBand(const ScatterJob& job, const std::vector<int>& bases, Band& band, float* out)
+void resolveBand(const ScatterJob& job, const GroupLayout& layout, const Band& band)
 {
-    const OIIO::ROI& region = job.region;
     const std::vector<ChannelGroup>& groups = *job.groups;
     for (int y = band.y0; y < band.y1; ++y)
         for (int x = band.x0; x < band.x1; ++x) {
-            float* pixel = out + (size_t(y - region.ybegin) * size_t(region.width()) + size_t(x - region.xbegin))
-                                     * size_t(job.outputChannels);
+            float* pixel = job.out.pixel(job.region, x, y);
             for (size_t g = 0; g < groups.size(); ++g) {
                 const std::vector<int>& channels = groups[g].channels;
-                const float denominator = job.normalize ? *band.at(bases[g] + int(channels.size()), x, y) : 1.0f;
+                const int first = layout.firstPlane[g];
+                const float denominator = job.normalize ? *band.at(first + int(channels.size()), x, y) : 1.0f;
                 for (size_t c = 0; c < channels.size(); ++c) {
-                    const float numerator = *band.at(bases[g] + int(c), x, y);
+                    const float numerator = *band.at(first + int(c), x, y);
                     pixel[channels[c]] = !job.normalize ? numerator
                                          : denominator > 0.0f ? numerator / denominator
                                                               : 0.0f;
@@ -154,19 +172,18 @@ void resolveBand(const ScatterJob& job, const std::vector<int>& bases, Band& ban
 
 }  // namespace
 
-void scatter(const ScatterJob& job, float* out)
+void scatter(const ScatterJob& job)
 {
-    int planes = 0;
-    const std::vector<int> bases = planeBases(*job.groups, job.normalize, &planes);
+    const GroupLayout layout(*job.groups, job.normalize);
     const int bands = (job.region.height() + kBandRows - 1) / kBandRows;
     std::atomic<int> done{0};
     const std::thread::id caller = std::this_thread::get_id();
     OIIO::parallel_for_chunked(0, bands, 1,
                                [&](int64_t begin, int64_t end) {
                                    for (int64_t b = begin; b < end; ++b) {
-                                       Band band(job.region, int(b), planes);
-                                       accumulateBand(job, bases, band);
-                                       resolveBand(job, bases, band, out);
+                                       Band band(job.region, int(b), layout.planes);
+                                       accumulateBand(job, layout, band);
+                                       resolveBand(job, layout, band);
                                        const int finished = ++done;
                                        if (job.progress && std::this_thread::get_id() == caller)
                                            job.progress(float(finished) / float(bands));

@@ -1,5 +1,5 @@
-// The focus processor's per-sample pass: depth → signed circle of confusion → the PSF tables the sample
-// spreads with (Potmesil & Chakravarty §3.2, "the table nearest to the sample's z' depth").
+// The focus processor's per-sample pass: depth → signed circle of confusion → where it falls on each group's
+// ladder of PSF tables (Potmesil & Chakravarty §3.2, "the table nearest to the sample's z' depth").
 #pragma once
 #include <vector>
 
@@ -28,10 +28,7 @@ struct CocRange {
 /// The range of CoC radii in the field: the span the bank's ladder must cover (Fig. 10).
 CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nthreads);
 
-/// field.kernels, inFront and maxTableRadius from each sample's CoC radius and sub-pixel phase. A sample in front
-/// of focus whose group's kernel lacks point symmetry takes the table of the mirrored phase, which the scatter
-/// reads reversed: T'_o(d) = T_{−o}(−d).
-void assignKernels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups,
-                   int nthreads);
+/// field.levels, inFront and maxTableRadius from each sample's CoC radius.
+void assignLevels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups, int nthreads);
 
 }  // namespace focus::detail

@@ -1,4 +1,4 @@
-#include "detail/sample_kernels.h"
+#include "detail/sample_levels.h"
 
 #include <OpenImageIO/parallel.h>
 
@@ -59,39 +59,51 @@ CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nt
     return range;
 }
 
-void assignKernels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups,
-                   int nthreads)
+namespace {
+
+/// Largest radius of the tables at levels 0 … highestLevel, over every phase.
+int largestTableRadius(const PsfBank& bank, int highestLevel)
 {
-    const size_t samples = field.values.size() / size_t(field.channels);
-    field.kernels.assign(samples * groups.size(), SampleKernel{});
-    field.inFront.assign(samples, 0);
-    std::vector<int> rowReach(size_t(field.window.height()), 0);
-    const int s = field.supersample;
+    int radius = 0;
+    const int P = bank.subpixelPhases();
+    for (int level = 0; level <= highestLevel; ++level)
+        for (int py = 0; py < P; ++py)
+            for (int px = 0; px < P; ++px)
+                radius = std::max(radius, bank.table(level, px, py).radius);
+    return radius;
+}
+
+}  // namespace
+
+void assignLevels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups, int nthreads)
+{
+    const size_t groupCount = groups.size();
+    field.levels.assign(field.sampleCount() * groupCount, SampleLevel{});
+    field.inFront.assign(field.sampleCount(), 0);
+    // Highest level each row uses per group, for the reach of the widest table.
+    std::vector<int> rowHighest(size_t(field.window.height()) * groupCount, 0);
     forEachRow(field, nthreads, [&](int y) {
-        const int phaseY = y - floorDiv(y, s) * s;
-        int& reach = rowReach[size_t(y - field.window.ybegin)];
+        int* highest = &rowHighest[size_t(y - field.window.ybegin) * groupCount];
         for (int x = field.window.xbegin; x < field.window.xend; ++x) {
             const size_t sample = field.sampleIndex(x, y);
             const double r = coc.cocRadius_px(field, sample);
             if (std::isnan(r))
                 continue;
-            const int phaseX = x - floorDiv(x, s) * s;
             field.inFront[sample] = r < 0.0;
-            for (size_t g = 0; g < groups.size(); ++g) {
-                const bool rotated = r < 0.0 && !groups[g].bank->psf().hasPointSymmetry();
-                const auto entries = groups[g].bank->lookup(std::abs(r), rotated ? s - 1 - phaseX : phaseX,
-                                                            rotated ? s - 1 - phaseY : phaseY);
-                SampleKernel& k = field.kernels[sample * groups.size() + g];
-                for (int e = 0; e < 2; ++e) {
-                    k.table[e] = entries[e].table;
-                    k.weight[e] = entries[e].weight;
-                    if (k.table[e])
-                        reach = std::max(reach, k.table[e]->radius);
-                }
+            for (size_t g = 0; g < groupCount; ++g) {
+                const PsfBank::Location at = groups[g].bank->locate(std::abs(r));
+                field.levels[sample * groupCount + g] = {at.level, at.upperWeight};
+                highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
             }
         }
     });
-    field.maxTableRadius = *std::max_element(rowReach.begin(), rowReach.end());
+    field.maxTableRadius = 0;
+    for (size_t g = 0; g < groupCount; ++g) {
+        int highest = 0;
+        for (size_t row = 0; row < size_t(field.window.height()); ++row)
+            highest = std::max(highest, rowHighest[row * groupCount + g]);
+        field.maxTableRadius = std::max(field.maxTableRadius, largestTableRadius(*groups[g].bank, highest));
+    }
 }
 
 }  // namespace focus::detail

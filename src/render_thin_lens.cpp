@@ -1,0 +1,96 @@
+// The ground truth of a refocus: distributed ray tracing through a thin lens (Cook et al. 1984), with the lens
+// of Potmesil & Chakravarty §2 and the field of view of the pinhole render (CocModel::FixedFieldOfView).
+#include "focus/render.h"
+
+#include <OpenImageIO/strutil.h>
+
+#include <cmath>
+
+#include "detail/film.h"
+#include "detail/ray_trace.h"
+#include "detail/sampling.h"
+
+namespace focus {
+
+namespace {
+
+bool differs(double a, double b) { return std::abs(a - b) > 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+/// The lens in the scene's units: where the focus plane lies and how wide the aperture is.
+struct SceneLens {
+    double focusDepth;      ///< planar depth of the plane in focus
+    double apertureRadius;  ///< (F/n) / 2
+};
+
+/// Ray `s` of pixel (x, y): from a point of the lens disc through the point of the focus plane that the film
+/// point's pinhole ray meets. Film and lens points come from two differently seeded multi-jittered patterns.
+detail::Ray thinLensRay(const detail::Film& film, const SceneLens& lens, const ThinLensOptions& options, int x,
+                        int y, int s)
+{
+    const Imath::V2d onFilm =
+        detail::correlatedMultiJitter(s, options.samplesPerPixel, detail::hashPixel(x, y, options.seed, 1));
+    const Imath::V2d onLens = detail::concentricDisc(
+        detail::correlatedMultiJitter(s, options.samplesPerPixel, detail::hashPixel(x, y, options.seed, 2)));
+    const Imath::V3d focusPoint = film.pinholeDirection(x + onFilm.x, y + onFilm.y) * lens.focusDepth;
+    const Imath::V3d lensPoint(lens.apertureRadius * onLens.x, lens.apertureRadius * onLens.y, 0.0);
+    // Scaled to z = 1, so that t along it is planar depth as for the pinhole rays.
+    return film.worldRay(lensPoint, (focusPoint - lensPoint) / lens.focusDepth);
+}
+
+}  // namespace
+
+std::string lensMismatch(const Lens& lens, const Scene& scene)
+{
+    const SceneCamera& camera = scene.camera;
+    if (std::string why = validateLens(lens); !why.empty())
+        return why;
+    if (differs(lens.focalLength_mm, camera.focalLength_mm) || differs(lens.sensorWidth_mm, camera.sensorWidth_mm))
+        return OIIO::Strutil::fmt::format(
+            "the lens (focal length {} mm, film back {} mm) is not the scene camera ({} mm, {} mm)",
+            lens.focalLength_mm, lens.sensorWidth_mm, camera.focalLength_mm, camera.sensorWidth_mm);
+    if (lens.sceneUnits != scene.units)
+        return OIIO::Strutil::fmt::format("the lens's scene units ({}) are not the scene's ({})",
+                                          lengthUnitName(lens.sceneUnits), lengthUnitName(scene.units));
+    if (lens.cocModel != CocModel::FixedFieldOfView)
+        return "the thin-lens render keeps the pinhole field of view: it needs the lens model fov, not potmesil";
+    return "";
+}
+
+bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, const ThinLensOptions& options,
+                    OIIO::ROI roi, int nthreads)
+{
+    detail::Film film;
+    std::string why = lensMismatch(lens, scene);
+    if (why.empty() && (options.samplesPerPixel < 1 || options.samplesPerPixel > (1 << 20)))
+        why = "samplesPerPixel must lie in 1–1048576 (got " + std::to_string(options.samplesPerPixel) + ")";
+    if (!why.empty() || !detail::setUpFilm(scene, options.width, options.height, roi, film, &why)) {
+        dst.errorfmt("renderThinLens: {}", why);
+        return false;
+    }
+    const double unit_mm = millimetresPer(scene.units);
+    const SceneLens sceneLens{lens.focusDistance_mm / unit_mm, 0.5 * lens.apertureDiameter_mm() / unit_mm};
+    OIIO::ImageSpec spec = detail::filmSpec(scene, film, {"R", "G", "B", "A"});
+    spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));  // OpenEXR's standard attribute: metres
+    spec.attribute("aperture", float(lens.fNumber));
+    OIIO::ImageBuf image(spec);
+    detail::RayCounter counter;
+    const int n = options.samplesPerPixel;
+    detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {
+        Imath::C3f colour(0.0f);
+        double alpha = 0.0;
+        for (int s = 0; s < n; ++s) {
+            const detail::RayRadiance r =
+                detail::traceCameraRay(scene, thinLensRay(film, sceneLens, options, x, y, s), context);
+            colour += r.colour;
+            alpha += r.alpha;
+        }
+        colour /= float(n);
+        const float pixel[4] = {colour.x, colour.y, colour.z, float(alpha / n)};
+        image.setpixel(x, y, pixel, 4);
+    });
+    counter.report(options.stats);
+    dst = std::move(image);
+    return true;
+}
+
+}  // namespace focus
