@@ -70,8 +70,9 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
     const double unit_mm = millimetresPer(scene.units);
     const SceneLens sceneLens{lens.focusDistance_mm / unit_mm, 0.5 * lens.apertureDiameter_mm() / unit_mm};
     OIIO::ImageSpec spec = detail::filmSpec(scene, film, {"R", "G", "B", "A"});
-    spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));  // OpenEXR's standard attribute: metres
-    spec.attribute("aperture", float(lens.fNumber));
+    // OpenEXR's standard "focus" (metres) and "aperture" (f-number), which OIIO calls "FNumber" as in Exif.
+    spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));
+    spec.attribute("FNumber", float(lens.fNumber));
     OIIO::ImageBuf image(spec);
     detail::RayCounter counter;
     const int n = options.samplesPerPixel;

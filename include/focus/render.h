@@ -40,8 +40,10 @@ enum class DeepHits {
     Visible,
     /// Every shape along the rays, hidden ones too, each as if rendered in a pass of its own and the passes
     /// deep-merged (as with separately rendered layers): within a shape a ray stops once opaque, other shapes
-    /// never hide it. Flattening gives the pinhole render where coverage is nested (one object's edge over
-    /// surfaces that fill the pixel), not where two silhouettes cross inside one pixel.
+    /// never hide it. With one ray a pixel flattening gives the pinhole render; with more, a sample averages
+    /// its surface over the whole pixel, hidden part included, so at edges the flattened colour differs from
+    /// the pinhole render's as merged passes differ from a render of the whole (about 5% of the edges
+    /// scene's pixels at 2×2 rays).
     All,
 };
 
@@ -82,8 +84,8 @@ std::string lensMismatch(const Lens& lens, const Scene& scene);
 /// film point looks along its pinhole ray, which meets the focus plane (planar depth lens.focusDistance_mm)
 /// at P; its rays leave points of the lens disc of diameter focal/n in the plane z = 0 and pass through P. A
 /// point at planar depth z thus spreads into a disc of diameter circleOfConfusion_px. Pixel and lens samples
-/// are stratified (correlated multi-jitter) and seeded per pixel; the attributes "focus" (m) and "aperture"
-/// (f-number) are added. Fails when lensMismatch() is not empty.
+/// are stratified (correlated multi-jitter) and seeded per pixel; the attributes "focus" (m) and "FNumber"
+/// (OIIO's name for OpenEXR's "aperture") are added. Fails when lensMismatch() is not empty.
 bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, const ThinLensOptions& options = {},
                     OIIO::ROI roi = {}, int nthreads = 0);
 

@@ -1,0 +1,120 @@
+// --defocus, --psfplot and the colour commands end to end: real files in and out.
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+
+using focus::test::runFocustool;
+using focus::test::scratchDir;
+
+namespace {
+
+OIIO::ImageBuf readBack(const std::string& path)
+{
+    OIIO::ImageBuf buf(path);
+    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
+    return buf;
+}
+
+TEST(DefocusCli, RefocusesTheSampleScene)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=160:height=90", "-o", dir + "/pin.exr", "--lens:focal=35:fstop=2:focus=1.1",
+                           "--defocus:psf=disc", "-o", dir + "/dof.exr", "-o", dir + "/dof.png"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf pin = readBack(dir + "/pin.exr"), dof = readBack(dir + "/dof.exr");
+    EXPECT_EQ(dof.spec().channelnames, pin.spec().channelnames);
+    // Depth and id pass through; colour changes where the scene is out of focus.
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(OIIO::ImageBufAlgo::channels(pin, 2, {4, 5}),
+                                          OIIO::ImageBufAlgo::channels(dof, 2, {4, 5}), 0.0f, 0.0f)
+                  .maxerror,
+              0.0);
+    const auto diff = OIIO::ImageBufAlgo::compare(OIIO::ImageBufAlgo::channels(pin, 3, {0, 1, 2}),
+                                                  OIIO::ImageBufAlgo::channels(dof, 3, {0, 1, 2}), 0.0f, 0.0f);
+    EXPECT_GT(diff.maxerror, 0.1);
+    EXPECT_TRUE(OIIO::Filesystem::exists(dir + "/dof.png"));
+}
+
+TEST(DefocusCli, NeedsALens)
+{
+    auto r = runFocustool({"--samplescene:width=8:height=8", "--defocus"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("--lens"), std::string::npos) << r.err;
+}
+
+TEST(DefocusCli, MissingDepthChannelIsNamed)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=8:height=8", "--ch", "R,G,B,A", "--lens:focal=35:fstop=2:focus=2",
+                           "--defocus", "-o", dir + "/x.exr"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("depth"), std::string::npos) << r.err;
+    EXPECT_FALSE(OIIO::Filesystem::exists(dir + "/x.exr"));
+}
+
+TEST(DefocusCli, BadModifierValuesAreOneLineErrors)
+{
+    for (const char* bad : {"--defocus:psf=bogus", "--defocus:blades=2:psf=blades", "--defocus:supersample=0",
+                            "--defocus:interp=cubic", "--defocus:aspect=-1"}) {
+        auto r = runFocustool({"--samplescene:width=8:height=8", "--lens:focal=35:fstop=2:focus=2", bad});
+        EXPECT_EQ(r.exitCode, 1) << bad;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+    }
+}
+
+/// A black/white checker encoded sRGB in a PNG, blurred through focustool, must average in linear light.
+TEST(DefocusCli, SrgbCheckerBlursToTheLinearLightMean)
+{
+    const std::string dir = scratchDir();
+    OIIO::ImageSpec spec(64, 64, 3, OIIO::TypeUInt8);
+    OIIO::ImageBuf checker(spec);
+    OIIO::ImageBufAlgo::checker(checker, 1, 1, 1, {1.0f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f});
+    ASSERT_TRUE(checker.write(dir + "/checker.png"));
+    // A uniform depth plane well out of focus: every pixel is a wide average of the checker.
+    auto r = runFocustool({dir + "/checker.png", "--ch", "R,G,B,Z=10", "--lens:focal=50:fstop=1:focus=0.2",
+                           "--defocus:psf=disc", "-o", dir + "/blur.png", "-o", dir + "/blur.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf png = readBack(dir + "/blur.png"), exr = readBack(dir + "/blur.exr");
+    const float linear = exr.getchannel(32, 32, 0, 0), encoded = png.getchannel(32, 32, 0, 0);
+    EXPECT_NEAR(linear, 0.5f, 0.01f);
+    EXPECT_NEAR(encoded * 255.0f, 188.0f, 2.0f);                // encode(0.5): the linear-light mean
+    EXPECT_GT(std::abs(encoded * 255.0f - 127.5f), 50.0f);      // not the mean of the encoded values
+}
+
+TEST(DefocusCli, PsfPlotDrawsFigureSeven)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--psfplot:u=0,12.566:vmax=18.85:width=400:height=250", "-o", dir + "/fig7.png"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    OIIO::ImageBuf plot = readBack(dir + "/fig7.png");
+    EXPECT_EQ(plot.spec().width, 400);
+    EXPECT_EQ(plot.spec().height, 250);
+    const auto stats = OIIO::ImageBufAlgo::computePixelStats(plot);
+    EXPECT_GT(stats.max[0] - stats.min[0], 0.5f);  // curves and axes were drawn
+}
+
+TEST(ColorCli, IsColorSpaceOverridesTheFileDefault)
+{
+    const std::string dir = scratchDir();
+    OIIO::ImageBuf grey(OIIO::ImageSpec(4, 4, 3, OIIO::TypeUInt8));
+    OIIO::ImageBufAlgo::fill(grey, {128.0f / 255, 128.0f / 255, 128.0f / 255});
+    ASSERT_TRUE(grey.write(dir + "/grey.png"));
+    auto r = runFocustool({dir + "/grey.png", "-o", dir + "/default.exr", "--iscolorspace", "raw", dir + "/grey.png",
+                           "-o", dir + "/raw.exr", "--tocolorspace", "srgb", "-o", dir + "/encoded.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NEAR(readBack(dir + "/default.exr").getchannel(0, 0, 0, 0), 0.2158f, 1e-3f);  // sRGB decoded
+    EXPECT_NEAR(readBack(dir + "/raw.exr").getchannel(0, 0, 0, 0), 0.50196f, 1e-3f);     // data: untouched
+    r = runFocustool({"--iscolorspace", "marsRGB"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("marsRGB"), std::string::npos) << r.err;
+    r = runFocustool({"--colorconfig", dir + "/none.ocio", dir + "/grey.png"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("none.ocio"), std::string::npos) << r.err;
+}
+
+}  // namespace
