@@ -106,8 +106,8 @@ std::array<double, 3> shade(const Hit& hit)
         albedo = {0.35 + 0.3 * c, 0.3 + 0.3 * c, 0.4 + 0.25 * c};
         // A grid of small bright lights: bokeh balls once defocused.
         const double gx = p.x / 0.6 - std::floor(p.x / 0.6) - 0.5, gy = p.y / 0.6 - std::floor(p.y / 0.6) - 0.5;
-        if (p.y > 0.2 && gx * gx + gy * gy < 0.0036)
-            emission = {6.0, 4.5, 2.0};
+        if (p.y > 0.2 && gx * gx + gy * gy < 0.0009)
+            emission = {30.0, 22.0, 10.0};
     } else if (hit.id >= 3) {
         const Sphere& s = kSpheres[size_t(hit.id - 3)];
         const Vec3 n = hit.normal;

@@ -150,7 +150,6 @@ SceneMaterial readMaterial(const std::string& name, const json& value, const std
     checkKeys(value, path, {"albedo", "emission", "alpha"});
     SceneMaterial material;
     material.name = name;
-    material.albedo.colourA = material.albedo.colourB = Imath::C3f(0.0f);
     if (value.contains("albedo"))
         material.albedo = readTexture(value["albedo"], member(path, "albedo"));
     material.emission = colour(value, path, "emission", Imath::C3f(0.0f));

@@ -136,6 +136,26 @@ TEST(Render, PinholeDepthIsTheAnalyticDepthOfAPlaneAndASphere)
     EXPECT_GT(planePixels, 300);
 }
 
+TEST(Render, TurnedBoxShowsItsNearEdgeAtTheAnalyticDepth)
+{
+    // A unit cube turned 45° about y faces the camera with a vertical edge, √½ in front of its centre; the
+    // centre pixel of an odd-sized image looks straight at it, and the faces either side tilt away.
+    const focus::Scene scene = sceneFromJson(R"({
+        "camera": {"position": [0, 0, 0], "lookAt": [0, 0, 1], "focalLength_mm": 50, "sensorWidth_mm": 36,
+                   "width": 33, "height": 33},
+        "materials": {"grey": {"albedo": 0.5}},
+        "shapes": [{"type": "box", "centre": [0, 0, 5], "size": [1, 1, 1], "rotate": [0, 45, 0],
+                    "material": "grey"}]})");
+    OIIO::ImageBuf image;
+    ASSERT_TRUE(focus::renderPinhole(image, scene));
+    const double f_px = 50.0 * 33 / 36;
+    EXPECT_NEAR(image.getchannel(16, 16, 0, 4), 5.0 - std::sqrt(0.5), 1e-6);
+    // One pixel to the right: the face through the edge at 45°, met where x = z·dx and z = 5 − √½ + x.
+    const double dx = 1.0 / f_px;
+    EXPECT_NEAR(image.getchannel(17, 16, 0, 4), (5.0 - std::sqrt(0.5)) / (1.0 - dx), 1e-6);
+    EXPECT_EQ(image.getchannel(0, 0, 0, 5), 0.0f);  // the corner misses
+}
+
 TEST(Render, HeaderCarriesTheCamera)
 {
     const focus::Scene scene = loadSample("edges.json");

@@ -42,8 +42,7 @@ enum class DeepHits {
     /// deep-merged (as with separately rendered layers): within a shape a ray stops once opaque, other shapes
     /// never hide it. With one ray a pixel flattening gives the pinhole render; with more, a sample averages
     /// its surface over the whole pixel, hidden part included, so at edges the flattened colour differs from
-    /// the pinhole render's as merged passes differ from a render of the whole (about 5% of the edges
-    /// scene's pixels at 2×2 rays).
+    /// the pinhole render's as merged passes differ from a render of the whole.
     All,
 };
 

@@ -17,15 +17,15 @@ namespace focus {
 struct SceneTexture {
     enum class Kind { Constant, Checker, Noise };
     Kind kind = Kind::Constant;
-    Imath::C3f colourA{0.5f};  ///< the constant colour; checker's even cells; noise at 0
-    Imath::C3f colourB{0.5f};  ///< checker's odd cells; noise at 1
+    Imath::C3f colourA{0.0f};  ///< the constant colour; checker's even cells; noise at 0
+    Imath::C3f colourB{0.0f};  ///< checker's odd cells; noise at 1
     double scale = 1.0;        ///< checker cell / noise feature size, scene units
     int octaves = 1;           ///< noise: octaves of the fractal sum, each at half the size and half the weight
 };
 
 struct SceneMaterial {
     std::string name;
-    SceneTexture albedo;            ///< Lambert reflectance
+    SceneTexture albedo;            ///< Lambert reflectance; black (the default) for an emitter only
     Imath::C3f emission{0.0f};      ///< emitted radiance, added to the reflected light (may be ≫ 1)
     float alpha = 1.0f;             ///< coverage: 1 − alpha of the light from behind passes, unrefracted
 };
@@ -74,7 +74,19 @@ struct Scene {
 };
 
 /// Reads a scene from a JSON file. False with a one-line *error "PATH: what is wrong" (a missing file, bad
-/// JSON with its line and column, an unknown shape type, a missing or mistyped field named by its path).
+/// JSON with its line and column, an unknown shape type, a missing, mistyped or unknown field named by its
+/// path, e.g. "shapes[2].radius"). The file holds one object; [x, y, z] are arrays of numbers, a colour is
+/// a number (grey) or [r, g, b]; fields in brackets are optional:
+///   [units]      "m" (default), "cm", "mm", "in" or "ft": the unit of every length below and of Z
+///   camera       {position, lookAt, [up: [0, 1, 0]], focalLength_mm, sensorWidth_mm, width, height}
+///   [ambient]    colour (default 0)
+///   materials    {NAME: {[albedo], [emission], [alpha: 1]}}: albedo is a colour or a texture
+///                {type: "checker", scale, colours: [a, b]} or {type: "noise", scale, [octaves: 4], colours}
+///   shapes       [{type: "sphere", centre, radius, material, [name]},
+///                 {type: "box", centre, size: [x, y, z], [rotate: degrees about x, then y, then z], material},
+///                 {type: "plane", point, normal, material}]
+///   [lights]     [{type: "point", position, intensity}, {type: "directional", direction, intensity}]
+/// The world is left-handed as camera space is (pbrt's convention): looking along +z with y up, +x is right.
 bool loadScene(const std::string& path, Scene& scene, std::string* error);
 
 /// The OpenEXR worldToCamera matrix (row vectors, as Imath multiplies): camera space is left-handed with x

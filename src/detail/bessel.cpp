@@ -14,6 +14,25 @@ int recurrenceStartOrder(double x) { return int(std::ceil(x + 20.0 * std::cbrt(x
 
 constexpr double kRescaleAbove = 1e200;
 
+constexpr double kPi = 3.14159265358979323846;
+/// From here Hankel's expansion reaches 1e-17 before its terms start to grow (term k ≈ k!/(2x)^k).
+constexpr double kHankelFrom = 25.0;
+constexpr double kNegligibleHankelTerm = 1e-17;
+
+/// J_1(x) = √(2/(πx)) (P cos χ − Q sin χ), χ = x − 3π/4, with P = Σ (−1)^k a_2k, Q = Σ (−1)^k a_(2k+1) and
+/// a_k = a_(k−1) (4 − (2k − 1)²) / (8 k x)   (A&S 9.2.5, 9.2.9, 9.2.10 for order 1).
+double besselJ1ByHankel(double x)
+{
+    double p = 1.0, q = 0.0, term = 1.0;
+    for (int k = 1; std::abs(term) >= kNegligibleHankelTerm; ++k) {
+        term *= (4.0 - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / (8.0 * k * x);
+        const double sign = (k / 2) % 2 == 0 ? 1.0 : -1.0;  // a_1, −a_2, −a_3, a_4, a_5, −a_6, …
+        (k % 2 == 0 ? p : q) += sign * term;
+    }
+    const double chi = x - 0.75 * kPi;
+    return std::sqrt(2.0 / (kPi * x)) * (p * std::cos(chi) - q * std::sin(chi));
+}
+
 }  // namespace
 
 void besselJAllOrders(double x, std::vector<double>& j)
@@ -44,6 +63,15 @@ void besselJAllOrders(double x, std::vector<double>& j)
     j.resize(size_t(last) + 1);
     for (double& value : j)
         value /= evenSum;
+}
+
+double besselJ1(double x)
+{
+    if (x >= kHankelFrom)
+        return besselJ1ByHankel(x);
+    std::vector<double> j;
+    besselJAllOrders(x, j);
+    return j[1];
 }
 
 }  // namespace focus::detail

@@ -106,18 +106,6 @@ void fillTable(double support_px, double offsetX_px, double offsetY_px, bool qua
         }
 }
 
-RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
-                                  double maxStep_px)
-{
-    RadialProfile profile;
-    const size_t shells = size_t(std::max(1.0, std::ceil(support_px / maxStep_px)));
-    profile.step_px = support_px / double(shells);
-    profile.samples.resize(2 * shells + 1);
-    for (size_t j = 0; j < profile.samples.size(); ++j)
-        profile.samples[j] = intensity(0.5 * double(j) * profile.step_px);
-    return profile;
-}
-
 double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect)
 {
     // Only the shells between the rectangle's nearest and farthest points change A_rect.
@@ -131,12 +119,11 @@ double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect)
     for (size_t k = first; k < last; ++k) {
         const double middleArea = discAreaInRect((double(k) + 0.5) * dr, rect);
         const double outerArea = discAreaInRect(double(k + 1) * dr, rect);
-        const double i0 = profile.samples[2 * k], im = profile.samples[2 * k + 1], i1 = profile.samples[2 * k + 2];
-        // ∫ I dA over the shell with I the parabola through (i0, im, i1) and A the parabola through the
-        // three areas: the shell's mean intensity (Simpson) times its area, plus the correlation of I's
-        // slope with the arc length's (without it the error is I'·L'·dr³/12 per shell).
-        sum += (i0 + 4.0 * im + i1) / 6.0 * (outerArea - innerArea)
-               + (i1 - i0) * (innerArea + outerArea - 2.0 * middleArea) / 3.0;
+        // ∫₀¹ I(t) A'(t) dt with A(t) = A0 + αt + βt² through the three areas, β = 2 (A0 + A1 − 2 Am):
+        // (A1 − A0) · mean + 2β · tilt, the shell's area times its mean intensity plus the correlation of I
+        // with the arc length's slope (without it the error is I'·L'·dr³/12 per shell).
+        sum += profile.mean[k] * (outerArea - innerArea)
+               + 4.0 * profile.tilt[k] * (innerArea + outerArea - 2.0 * middleArea);
         innerArea = outerArea;
     }
     return sum;

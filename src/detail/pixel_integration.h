@@ -3,6 +3,7 @@
 #include <functional>
 #include <vector>
 
+#include "detail/radial_profile.h"
 #include "focus/psf.h"
 
 namespace focus::detail {
@@ -46,25 +47,12 @@ void makePointTable(PsfTable& table);
 void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
                const std::function<double(const Rect&)>& pixelWeight, PsfTable& table);
 
-/// A radially symmetric intensity sampled at the edges and mid-radii of concentric shells of width step_px:
-/// samples[j] = I(j · step_px / 2), so shell k spans samples 2k … 2k + 2. Zero beyond the last shell.
-struct RadialProfile {
-    double step_px = 1.0;
-    std::vector<double> samples;
-
-    size_t shells() const { return samples.size() / 2; }
-};
-
-/// The profile of intensity(r) out to support_px in shells of equal width at most maxStep_px.
-RadialProfile sampleRadialProfile(const std::function<double(double r_px)>& intensity, double support_px,
-                                  double maxStep_px);
-
 /// ∫∫_rect I(√(x² + y²)) dx dy for the profile I: eq. 23's h = ∫ I(r) dA_rect(r), where A_rect(r) is the exact
 /// area of rect ∩ the disc of radius r (its derivative is the arc length of the circle inside the pixel).
-/// Shell by shell, I is the parabola through its three samples and A_rect is evaluated exactly at the same
-/// radii: the shells' areas add up to the pixel's exact share of the support, the circle's kinks (where it
-/// touches a side or a corner of the pixel) enter only one shell's small slope correction, and rings finer
-/// than a pixel are integrated, never point-sampled.
+/// Shell by shell, A_rect is the parabola through its exact values at the shell's edges and middle, which the
+/// shell's mean and tilt integrate exactly: the shells' areas add up to the pixel's exact share of the support,
+/// the circle's kinks (where it touches a side or a corner of the pixel) enter only one shell's small slope
+/// correction, and however many rings a shell holds, its moments carry them all.
 double integrateProfileOverRect(const RadialProfile& profile, const Rect& rect);
 
 }  // namespace focus::detail
