@@ -1,16 +1,18 @@
 #include "focus/lommel.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <vector>
 
 #include "detail/bessel.h"
+#include "detail/gauss_legendre.h"
 
 namespace focus::lommel {
 namespace {
+
+using detail::GaussLegendre;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -49,38 +51,9 @@ double lommelUOnAxis(int n, double u)
     }
 }
 
-/// Nodes and weights of the 20-point Gauss–Legendre rule on [−1, 1], by Newton's method on P_20.
-struct GaussLegendre20 {
-    static constexpr int kPoints = 20;
-    std::array<double, kPoints> node{}, weight{};
-
-    GaussLegendre20()
-    {
-        for (int i = 0; i < kPoints; ++i) {
-            double x = std::cos(kPi * (i + 0.75) / (kPoints + 0.5));
-            double derivative = 0.0;
-            for (int iteration = 0; iteration < 100; ++iteration) {
-                double p0 = 1.0, p1 = x;  // P_0, P_1, then the recurrence up to P_20
-                for (int k = 2; k <= kPoints; ++k) {
-                    const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                derivative = kPoints * (x * p1 - p0) / (x * x - 1.0);
-                const double step = p1 / derivative;
-                x -= step;
-                if (std::abs(step) < 1e-16)
-                    break;
-            }
-            node[size_t(i)] = x;
-            weight[size_t(i)] = 2.0 / ((1.0 - x * x) * derivative * derivative);
-        }
-    }
-};
-
-const GaussLegendre20& gaussLegendre20()
+const GaussLegendre& gaussLegendre20()
 {
-    static const GaussLegendre20 rule;
+    static const GaussLegendre rule(20);
     return rule;
 }
 
@@ -150,11 +123,11 @@ double intensityByQuadrature(double u, double v)
     // turn each leave the 20-point rule's error far below 1e-15.
     const double speed = std::abs(u) + std::abs(v);
     const int panels = 1 + int(std::ceil(speed / (2.0 * kPi)));
-    const GaussLegendre20& rule = gaussLegendre20();
+    const GaussLegendre& rule = gaussLegendre20();
     std::complex<double> sum = 0.0;
     for (int p = 0; p < panels; ++p) {
         const double a = double(p) / panels, halfWidth = 0.5 / panels;
-        for (int i = 0; i < GaussLegendre20::kPoints; ++i) {
+        for (int i = 0; i < rule.points(); ++i) {
             const double rho = a + halfWidth * (1.0 + rule.node[size_t(i)]);
             const double amplitude = rule.weight[size_t(i)] * halfWidth * std::cyl_bessel_j(0.0, v * rho) * rho;
             sum += amplitude * std::polar(1.0, -0.5 * u * rho * rho);

@@ -32,8 +32,10 @@ protected:
     }
     RadialProfile profile(double cocRadius_px) const override
     {
-        return sampleRadialProfile([&](double r) { return radialIntensity(r, cocRadius_px); },
-                                   radialSupport_px(cocRadius_px), cocRadius_px / kShellsPerCocRadius);
+        static const GaussLegendre rule(2);  // Simpson's order, at two evaluations per shell
+        const double shell_px = cocRadius_px / kShellsPerCocRadius;
+        return profileFromPoints([&](double r) { return radialIntensity(r, cocRadius_px); }, rule,
+                                 {radialSupport_px(cocRadius_px), shell_px, shell_px});
     }
 };
 

@@ -13,7 +13,7 @@ protected:
     double radialIntensity(double r_px, double cocRadius_px) const override { return r_px <= cocRadius_px ? 1.0 : 0.0; }
     double radialSupport_px(double cocRadius_px) const override { return cocRadius_px; }
     /// One shell of intensity 1: eq. 23 becomes the exact area of the circle inside each pixel.
-    RadialProfile profile(double cocRadius_px) const override { return {cocRadius_px, {1.0, 1.0, 1.0}}; }
+    RadialProfile profile(double cocRadius_px) const override { return {cocRadius_px, {1.0}, {0.0}}; }
 };
 
 }  // namespace

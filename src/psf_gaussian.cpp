@@ -28,9 +28,10 @@ protected:
     }
     RadialProfile profile(double cocRadius_px) const override
     {
-        return sampleRadialProfile([&](double r) { return radialIntensity(r, cocRadius_px); },
-                                   radialSupport_px(cocRadius_px),
-                                   kSigmaPerCocRadius * cocRadius_px / kShellsPerSigma);
+        static const GaussLegendre rule(2);  // Simpson's order, at two evaluations per shell
+        const double shell_px = kSigmaPerCocRadius * cocRadius_px / kShellsPerSigma;
+        return profileFromPoints([&](double r) { return radialIntensity(r, cocRadius_px); }, rule,
+                                 {radialSupport_px(cocRadius_px), shell_px, shell_px});
     }
 };
 

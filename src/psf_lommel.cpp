@@ -3,6 +3,7 @@
 // focus it is the lens's real Airy disc; far from focus a disc of radius R with Fresnel rings.
 #include <cmath>
 
+#include "detail/lommel_march.h"
 #include "detail/psf_kinds.h"
 #include "detail/radial_psf.h"
 #include "focus/lommel.h"
@@ -15,9 +16,13 @@ constexpr double kPi = 3.14159265358979323846;
 /// of the energy 4π at u = 0 (Airy: 1 − J0² − J1² at v = 8π), and less is lost as u grows (1.1 % at u = 500,
 /// 0.75 % at u = 2448). PsfBank's normalisation (eq. 24) restores the total.
 constexpr double kSkirt_v = 8.0 * kPi;
-/// Shell width in v: near the geometric edge the rings are 2π wide in v, so 25 shells (50 samples) per ring;
-/// pixel weights then come within 3e-5 of the peak of a 2-D quadrature (psf_test, u = 15).
-constexpr double kShellWidth_v = 0.25;
+/// Shell width: what the pixel integration needs to follow the pixels' share of each circle (eq. 23), whatever
+/// the rings inside a shell; their moments are integrated exactly (radial_profile.h).
+constexpr double kShellWidth_px = 1.0 / 32.0;
+/// Near focus, where a march would need panels finer than the chirp, the series (lommel::intensity) serve on
+/// panels of one v with 4 Gauss points: the pattern's rings are ≥ π wide in v, so a panel meets them to ~1e-8.
+constexpr double kSeriesPanel_v = 1.0;
+constexpr int kSeriesPoints = 4;
 
 class LommelPsf final : public RadialPsf {
 public:
@@ -33,9 +38,18 @@ protected:
     double radialSupport_px(double cocRadius_px) const override { return cocRadius_px + kSkirt_v / vPerPixel_; }
     RadialProfile profile(double cocRadius_px) const override
     {
-        const double u = vPerPixel_ * cocRadius_px;
-        return sampleRadialProfile([&](double r) { return lommel::intensity(u, vPerPixel_ * r); },
-                                   radialSupport_px(cocRadius_px), kShellWidth_v / vPerPixel_);
+        const double u = vPerPixel_ * cocRadius_px, support_px = radialSupport_px(cocRadius_px);
+        if (u >= LommelMarch::kMarchFromU) {
+            LommelMarch march(u);
+            const auto panel = [&](double r0_px, double r1_px, double* intensity) {
+                march.panel(vPerPixel_ * r0_px, vPerPixel_ * r1_px, intensity);
+            };
+            return profileFromPanels(panel, LommelMarch::rule(),
+                                     {support_px, kShellWidth_px, LommelMarch::kMaxPanel_v / vPerPixel_});
+        }
+        static const GaussLegendre rule(kSeriesPoints);
+        return profileFromPoints([&](double r) { return lommel::intensity(u, vPerPixel_ * r); }, rule,
+                                 {support_px, kShellWidth_px, kSeriesPanel_v / vPerPixel_});
     }
     /// At R = 0 the pattern is the Airy disc of the lens, not a point.
     bool isPoint(double) const override { return false; }

@@ -15,8 +15,8 @@ using focus::Modifiers;
 using focus::Session;
 using Args = std::vector<std::string>;
 
-/// The scene of the latest --scene. focustool runs one command line per process, and the scene is this
-/// module's business alone (as the lens would be its own if only --render read it).
+/// The scene of the latest --scene. Only --render reads it and focustool runs one command line per process,
+/// so it lives in this module rather than in the Session every command shares.
 std::shared_ptr<const focus::Scene>& currentScene()
 {
     static std::shared_ptr<const focus::Scene> scene;

@@ -1,7 +1,6 @@
 // Integrating a PSF over pixel squares (eq. 23), shared by every PSF kind.
 #pragma once
 #include <functional>
-#include <vector>
 
 #include "detail/radial_profile.h"
 #include "focus/psf.h"
