@@ -40,12 +40,10 @@ protected:
     {
         const double u = vPerPixel_ * cocRadius_px, support_px = radialSupport_px(cocRadius_px);
         if (u >= LommelMarch::kMarchFromU) {
-            LommelMarch march(u);
-            const auto panel = [&](double r0_px, double r1_px, double* intensity) {
-                march.panel(vPerPixel_ * r0_px, vPerPixel_ * r1_px, intensity);
-            };
-            return profileFromPanels(panel, LommelMarch::rule(),
-                                     {support_px, kShellWidth_px, LommelMarch::kMaxPanel_v / vPerPixel_});
+            const ShellLayout layout{support_px, kShellWidth_px, LommelMarch::kMaxPanel_v / vPerPixel_};
+            LommelMarch march(u, vPerPixel_ * panelWidth_px(layout));
+            return profileFromPanels([&](double, double, double* intensity) { march.nextPanel(intensity); },
+                                     LommelMarch::rule(), layout);
         }
         static const GaussLegendre rule(kSeriesPoints);
         return profileFromPoints([&](double r) { return lommel::intensity(u, vPerPixel_ * r); }, rule,

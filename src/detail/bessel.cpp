@@ -15,23 +15,20 @@ int recurrenceStartOrder(double x) { return int(std::ceil(x + 20.0 * std::cbrt(x
 constexpr double kRescaleAbove = 1e200;
 
 constexpr double kPi = 3.14159265358979323846;
-/// From here Hankel's expansion reaches 1e-17 before its terms start to grow (term k ≈ k!/(2x)^k).
-constexpr double kHankelFrom = 25.0;
 constexpr double kNegligibleHankelTerm = 1e-17;
 
-/// J_1(x) = √(2/(πx)) (P cos χ − Q sin χ), χ = x − 3π/4, with P = Σ (−1)^k a_2k, Q = Σ (−1)^k a_(2k+1) and
-/// a_k = a_(k−1) (4 − (2k − 1)²) / (8 k x)   (A&S 9.2.5, 9.2.9, 9.2.10 for order 1).
-double besselJ1ByHankel(double x)
-{
-    double p = 1.0, q = 0.0, term = 1.0;
-    for (int k = 1; std::abs(term) >= kNegligibleHankelTerm; ++k) {
-        term *= (4.0 - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / (8.0 * k * x);
-        const double sign = (k / 2) % 2 == 0 ? 1.0 : -1.0;  // a_1, −a_2, −a_3, a_4, a_5, −a_6, …
-        (k % 2 == 0 ? p : q) += sign * term;
+/// Hankel's terms a_k(1, x) = a_(k−1) · factor[k] / x with factor[k] = (4 − (2k − 1)²) / (8k) (A&S 9.2.9–9.2.10);
+/// at x = kHankelFrom about 25 of them reach kNegligibleHankelTerm.
+constexpr int kHankelTerms = 40;
+struct HankelFactors {
+    double value[kHankelTerms + 1] = {};
+    constexpr HankelFactors()
+    {
+        for (int k = 1; k <= kHankelTerms; ++k)
+            value[k] = (4.0 - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / (8.0 * k);
     }
-    const double chi = x - 0.75 * kPi;
-    return std::sqrt(2.0 / (kPi * x)) * (p * std::cos(chi) - q * std::sin(chi));
-}
+};
+constexpr HankelFactors kHankelFactors;
 
 }  // namespace
 
@@ -44,12 +41,13 @@ void besselJAllOrders(double x, std::vector<double>& j)
         return;
     }
     const int start = recurrenceStartOrder(x);
+    const double twoOverX = 2.0 / x;
     j.assign(size_t(start) + 2, 0.0);
     j[size_t(start)] = 1e-30;
     double evenSum = 0.0;  // J_0 + 2 Σ J_2k of the unnormalised sequence, built as the recurrence descends
     for (int n = start; n >= 1; --n) {
         // J_(n−1) = (2n/x) J_n − J_(n+1)   (A&S 9.1.27)
-        j[size_t(n) - 1] = (2.0 * n / x) * j[size_t(n)] - j[size_t(n) + 1];
+        j[size_t(n) - 1] = (n * twoOverX) * j[size_t(n)] - j[size_t(n) + 1];
         if (n % 2 == 0)
             evenSum += 2.0 * j[size_t(n)];
         if (std::abs(j[size_t(n) - 1]) > kRescaleAbove) {
@@ -65,11 +63,27 @@ void besselJAllOrders(double x, std::vector<double>& j)
         value /= evenSum;
 }
 
+HankelForm besselJ1Hankel(double x)
+{
+    // P = a_0 − a_2 + a_4 − …, Q = a_1 − a_3 + a_5 − …: the signs run +, −, −, +, +, … from a_1.
+    const double inverseX = 1.0 / x;
+    double p = 1.0, q = 0.0, term = 1.0;
+    for (int k = 1; k <= kHankelTerms && std::abs(term) >= kNegligibleHankelTerm; ++k) {
+        term *= kHankelFactors.value[k] * inverseX;
+        const double signedTerm = (k / 2) % 2 == 0 ? term : -term;
+        (k % 2 == 0 ? p : q) += signedTerm;
+    }
+    return {std::sqrt(2.0 / (kPi * x)), p, q};
+}
+
 double besselJ1(double x)
 {
-    if (x >= kHankelFrom)
-        return besselJ1ByHankel(x);
-    std::vector<double> j;
+    if (x >= kHankelFrom) {
+        const HankelForm hankel = besselJ1Hankel(x);
+        const double chi = x - 0.75 * kPi;
+        return hankel.amplitude * (hankel.p * std::cos(chi) - hankel.q * std::sin(chi));
+    }
+    thread_local std::vector<double> j;  // keeps its capacity: no allocation per call
     besselJAllOrders(x, j);
     return j[1];
 }

@@ -11,8 +11,19 @@ namespace focus::detail {
 /// O(x) multiply-adds for all orders, where std::cyl_bessel_j costs a full evaluation per order.
 void besselJAllOrders(double x, std::vector<double>& j);
 
-/// J_1(x) for x ≥ 0 to ~1e-16 absolute: Hankel's asymptotic expansion (A&S 9.2.5, 9.2.9–9.2.10) from x = 25,
-/// where its smallest term is below 1e-17, and besselJAllOrders below. std::cyl_bessel_j costs O(x) there.
+/// From here Hankel's expansion of J_1 reaches terms below 1e-17 before they start to grow (term k ≈ k!/(2x)^k).
+constexpr double kHankelFrom = 25.0;
+
+/// Hankel's asymptotic form for x ≥ kHankelFrom (A&S 9.2.5, 9.2.9–9.2.10 for order 1):
+/// J_1(x) = amplitude · (p cos χ − q sin χ) with χ = x − 3π/4, split off the cosine and sine so that a caller
+/// tracking e^(iχ) along a grid need not evaluate them.
+struct HankelForm {
+    double amplitude, p, q;
+};
+HankelForm besselJ1Hankel(double x);
+
+/// J_1(x) for x ≥ 0 to ~1e-16 absolute: Hankel's form from kHankelFrom, besselJAllOrders below it.
+/// (std::cyl_bessel_j costs O(x) below x = 1000.)
 double besselJ1(double x);
 
 }  // namespace focus::detail

@@ -7,6 +7,7 @@
 namespace focus::detail {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr int kPoints = 20;
 
 /// Spectral integration on the rule's nodes: ∫₋₁^(x_i) p = Σ_j matrix[i][j] p(x_j) for every polynomial p of
@@ -14,16 +15,16 @@ constexpr int kPoints = 20;
 /// the same rule on [−1, x_i] (exact: ℓ_j has degree kPoints − 1).
 struct IndefiniteIntegral {
     GaussLegendre rule{kPoints};
-    std::vector<std::vector<double>> matrix;
+    double matrix[kPoints][kPoints] = {};
 
-    IndefiniteIntegral() : matrix(kPoints, std::vector<double>(kPoints, 0.0))
+    IndefiniteIntegral()
     {
         for (int i = 0; i < kPoints; ++i) {
             const double halfLength = 0.5 * (rule.node[size_t(i)] + 1.0);
             for (int k = 0; k < kPoints; ++k) {
                 const double t = -1.0 + halfLength * (1.0 + rule.node[size_t(k)]);
                 for (int j = 0; j < kPoints; ++j)
-                    matrix[size_t(i)][size_t(j)] += halfLength * rule.weight[size_t(k)] * lagrange(j, t);
+                    matrix[i][j] += halfLength * rule.weight[size_t(k)] * lagrange(j, t);
             }
         }
     }
@@ -46,30 +47,60 @@ const IndefiniteIntegral& indefiniteIntegral()
 
 }  // namespace
 
-LommelMarch::LommelMarch(double u)
-    : u_(u), start_(std::sin(0.5 * u), 1.0 - std::cos(0.5 * u)), integrand_(size_t(kPoints))
+LommelMarch::LommelMarch(double u, double panelWidth_v)
+    : u_(u), panelWidth_v_(panelWidth_v), w0_(std::sin(0.5 * u), 1.0 - std::cos(0.5 * u)), shift_(kPoints),
+      chirpOfOffset_(kPoints), crossStep_(kPoints), cross_(kPoints, 1.0), values_(kPoints)
 {
+    const GaussLegendre& nodes = rule();
+    for (int j = 0; j < kPoints; ++j) {
+        const double offset = 0.5 * panelWidth_v * (1.0 + nodes.node[size_t(j)]);
+        shift_[size_t(j)] = std::polar(1.0, offset);
+        chirpOfOffset_[size_t(j)] = std::polar(1.0, -0.5 * offset * offset / u);
+        crossStep_[size_t(j)] = std::polar(1.0, -offset * panelWidth_v / u);
+    }
 }
 
 const GaussLegendre& LommelMarch::rule() { return indefiniteIntegral().rule; }
 
-void LommelMarch::panel(double v0, double v1, double* intensity)
+void LommelMarch::integrand(double start)
+{
+    // s = start + δ: s²/2u = start²/2u + δ·start/u + δ²/2u, and χ = s − 3π/4 = (start − 3π/4) + δ.
+    const std::complex<double> chirpOfStart = std::polar(1.0, -0.5 * start * start / u_);
+    const std::complex<double> phaseOfStart = std::polar(1.0, start - 0.75 * kPi);
+    const GaussLegendre& nodes = rule();
+    for (size_t j = 0; j < size_t(kPoints); ++j) {
+        const double s = start + 0.5 * panelWidth_v_ * (1.0 + nodes.node[j]);
+        double j1;
+        if (s >= kHankelFrom) {
+            const HankelForm hankel = besselJ1Hankel(s);
+            const std::complex<double> phase = phaseOfStart * shift_[j];  // e^(iχ)
+            j1 = hankel.amplitude * (hankel.p * phase.real() - hankel.q * phase.imag());
+        } else {
+            j1 = besselJ1(s);
+        }
+        values_[j] = j1 * (chirpOfStart * cross_[j] * chirpOfOffset_[j]);
+        cross_[j] *= crossStep_[j];
+    }
+}
+
+void LommelMarch::nextPanel(double* intensity)
 {
     const IndefiniteIntegral& integral = indefiniteIntegral();
-    const double halfWidth = 0.5 * (v1 - v0);
-    for (int j = 0; j < kPoints; ++j) {
-        const double s = v0 + halfWidth * (1.0 + integral.rule.node[size_t(j)]);
-        integrand_[size_t(j)] = besselJ1(s) * std::polar(1.0, -0.5 * s * s / u_);
-    }
+    integrand(panel_ * panelWidth_v_);
+    ++panel_;
+    const double halfWidth = 0.5 * panelWidth_v_;
     const double scale = 4.0 / (u_ * u_);  // (2/u)², eq. 14
     for (int i = 0; i < kPoints; ++i) {
-        std::complex<double> c = accumulated_;
+        std::complex<double> c = 0.0;
         for (int j = 0; j < kPoints; ++j)
-            c += halfWidth * integral.matrix[size_t(i)][size_t(j)] * integrand_[size_t(j)];
-        intensity[i] = scale * std::norm(start_ - std::complex<double>(0.0, 1.0) * c);
+            c += integral.matrix[i][j] * values_[size_t(j)];
+        c = accumulated_ + halfWidth * c;
+        intensity[i] = scale * std::norm(w0_ - std::complex<double>(0.0, 1.0) * c);
     }
+    std::complex<double> total = 0.0;
     for (int j = 0; j < kPoints; ++j)
-        accumulated_ += halfWidth * integral.rule.weight[size_t(j)] * integrand_[size_t(j)];
+        total += integral.rule.weight[size_t(j)] * values_[size_t(j)];
+    accumulated_ += halfWidth * total;
 }
 
 }  // namespace focus::detail

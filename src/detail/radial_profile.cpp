@@ -11,26 +11,42 @@ size_t equalPartsAtMost(double length, double maxPart)
     return size_t(std::max(1.0, std::ceil(length / maxPart)));
 }
 
+struct Partition {
+    size_t shells, panelsPerShell;
+    double shell_px, panel_px;
+};
+
+Partition partition(const ShellLayout& layout)
+{
+    Partition p;
+    p.shells = equalPartsAtMost(layout.support_px, layout.maxShell_px);
+    p.shell_px = layout.support_px / double(p.shells);
+    p.panelsPerShell = equalPartsAtMost(p.shell_px, layout.maxPanel_px);
+    p.panel_px = p.shell_px / double(p.panelsPerShell);
+    return p;
+}
+
 }  // namespace
+
+double panelWidth_px(const ShellLayout& layout) { return partition(layout).panel_px; }
 
 RadialProfile profileFromPanels(const PanelIntensity& panel, const GaussLegendre& rule, const ShellLayout& layout)
 {
+    const Partition parts = partition(layout);
     RadialProfile profile;
-    const size_t shells = equalPartsAtMost(layout.support_px, layout.maxShell_px);
-    profile.step_px = layout.support_px / double(shells);
-    const size_t panelsPerShell = equalPartsAtMost(profile.step_px, layout.maxPanel_px);
-    // Panel j spans [j, j + 1] · panelWidth: computed from j alone, each panel starts where the last ended.
-    const double panelWidth_px = profile.step_px / double(panelsPerShell);
-    profile.mean.assign(shells, 0.0);
-    profile.tilt.assign(shells, 0.0);
+    profile.step_px = parts.shell_px;
+    profile.mean.assign(parts.shells, 0.0);
+    profile.tilt.assign(parts.shells, 0.0);
+    const double halfPanel_t = 0.5 / double(parts.panelsPerShell);  // half a panel, in units of its shell
     std::vector<double> intensity(size_t(rule.points()));
-    for (size_t j = 0; j < shells * panelsPerShell; ++j) {
-        panel(double(j) * panelWidth_px, double(j + 1) * panelWidth_px, intensity.data());
-        const size_t k = j / panelsPerShell;
-        const double t0 = double(j - k * panelsPerShell) / double(panelsPerShell), halfWidth_t = 0.5 / double(panelsPerShell);
+    for (size_t j = 0; j < parts.shells * parts.panelsPerShell; ++j) {
+        // Panel j spans [j, j + 1] · panel_px: computed from j alone, each starts where the last ended.
+        panel(double(j) * parts.panel_px, double(j + 1) * parts.panel_px, intensity.data());
+        const size_t k = j / parts.panelsPerShell;
+        const double t0 = 2.0 * halfPanel_t * double(j % parts.panelsPerShell);
         for (int i = 0; i < rule.points(); ++i) {
-            const double t = t0 + halfWidth_t * (1.0 + rule.node[size_t(i)]);  // across shell k
-            const double weighted = halfWidth_t * rule.weight[size_t(i)] * intensity[size_t(i)];
+            const double t = t0 + halfPanel_t * (1.0 + rule.node[size_t(i)]);  // across shell k
+            const double weighted = halfPanel_t * rule.weight[size_t(i)] * intensity[size_t(i)];
             profile.mean[k] += weighted;
             profile.tilt[k] += weighted * (t - 0.5);
         }

@@ -18,7 +18,7 @@ struct RadialProfile {
 };
 
 /// intensity[i] ← I at the nodes of the profile's rule mapped onto the panel [r0_px, r1_px]. Called for
-/// consecutive panels from r = 0 outward, so a source may carry state from one panel to the next.
+/// consecutive panels of equal width from r = 0 outward, so a source may carry state from one to the next.
 using PanelIntensity = std::function<void(double r0_px, double r1_px, double* intensity)>;
 
 /// Widths of a profile's shells and of the panels its rule integrates: shells of equal width at most
@@ -26,6 +26,9 @@ using PanelIntensity = std::function<void(double r0_px, double r1_px, double* in
 struct ShellLayout {
     double support_px, maxShell_px, maxPanel_px;
 };
+
+/// The width of every panel of `layout`.
+double panelWidth_px(const ShellLayout& layout);
 
 /// The profile of the intensity that `panel` gives at `rule`'s nodes, by `rule` on every panel.
 RadialProfile profileFromPanels(const PanelIntensity& panel, const GaussLegendre& rule, const ShellLayout& layout);

@@ -1,0 +1,111 @@
+// The post-process refocus against its ground truth: the thin-lens render of the same scene (issue #3).
+// A flat image cannot know what its foreground hides, so the error concentrates in a band around silhouettes;
+// that band is what occlusion-aware (deep) refocusing has to improve.
+#include "focus/defocus.h"
+#include "focus/render.h"
+#include "focus/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace {
+
+constexpr int kSize_px = 128;
+
+/// Pixels within `radius_px` of a change of surface id: where visibility matters.
+std::vector<bool> silhouetteBand(const OIIO::ImageBuf& pinhole, int idChannel, int radius_px)
+{
+    const int w = pinhole.spec().width, h = pinhole.spec().height;
+    std::vector<bool> edge(size_t(w) * h, false), band(size_t(w) * h, false);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x + 1 < w; ++x) {
+            const float id = pinhole.getchannel(x, y, 0, idChannel);
+            if (id != pinhole.getchannel(x + 1, y, 0, idChannel) || (y + 1 < h && id != pinhole.getchannel(x, y + 1, 0, idChannel)))
+                edge[size_t(y) * w + x] = true;
+        }
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (edge[size_t(y) * w + x])
+                for (int dy = -radius_px; dy <= radius_px; ++dy)
+                    for (int dx = -radius_px; dx <= radius_px; ++dx)
+                        if (x + dx >= 0 && x + dx < w && y + dy >= 0 && y + dy < h)
+                            band[size_t(y + dy) * w + x + dx] = true;
+    return band;
+}
+
+struct BandedRmse {
+    double inside = 0.0, band = 0.0;
+};
+
+BandedRmse rmseRgb(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const std::vector<bool>& band)
+{
+    double sum[2] = {0, 0};
+    long long count[2] = {0, 0};
+    const int w = a.spec().width, h = a.spec().height;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int k = band[size_t(y) * w + x] ? 1 : 0;
+            for (int c = 0; c < 3; ++c) {
+                const double d = a.getchannel(x, y, 0, c) - b.getchannel(x, y, 0, c);
+                sum[k] += d * d;
+            }
+            count[k] += 3;
+        }
+    return {std::sqrt(sum[0] / std::max(1LL, count[0])), std::sqrt(sum[1] / std::max(1LL, count[1]))};
+}
+
+focus::Lens potmesilLens(double fNumber, double focus_mm)
+{
+    focus::Lens lens;
+    lens.focalLength_mm = 55.0;
+    lens.sensorWidth_mm = 30.0;
+    lens.sceneUnits = focus::LengthUnit::Millimetre;
+    lens.fNumber = fNumber;
+    lens.focusDistance_mm = focus_mm;
+    return lens;
+}
+
+TEST(Fidelity, DefocusOfPinholeMatchesThinLensAwayFromSilhouettes)
+{
+    focus::Scene scene;
+    std::string why;
+    ASSERT_TRUE(focus::loadScene(std::string(FOCUS_SOURCE_DIR) + "/samples/potmesil.json", scene, &why)) << why;
+    focus::PinholeOptions pin;
+    pin.width = pin.height = kSize_px;
+    pin.supersample = 4;
+    OIIO::ImageBuf pinhole;
+    ASSERT_TRUE(focus::renderPinhole(pinhole, scene, pin)) << pinhole.geterror();
+    const int idChannel = pinhole.spec().channelindex("id");
+    ASSERT_GE(idChannel, 0);
+
+    // Table 1 rows 12c and 12d: focused on the cube and on the sphere at f/5.6.
+    for (double focus_mm : {550.0, 290.0}) {
+        const focus::Lens lens = potmesilLens(5.6, focus_mm);
+        focus::ThinLensOptions tl;
+        tl.width = tl.height = kSize_px;
+        tl.samplesPerPixel = 144;
+        OIIO::ImageBuf truth, refocused;
+        ASSERT_TRUE(focus::renderThinLens(truth, scene, lens, tl)) << truth.geterror();
+        focus::DefocusStats stats;
+        focus::DefocusOptions opt;
+        opt.stats = &stats;
+        ASSERT_TRUE(focus::defocus(refocused, pinhole, lens, opt)) << refocused.geterror();
+
+        const int radius_px = int(std::ceil(stats.maxCocDiameter_px / 2)) + 1;
+        const BandedRmse e = rmseRgb(refocused, truth, silhouetteBand(pinhole, idChannel, radius_px));
+        std::cout << "[ fidelity ] potmesil " << kSize_px << "px f/5.6 focus " << focus_mm << " mm: RMSE inside "
+                  << e.inside << ", in a " << radius_px << " px band around silhouettes " << e.band << "\n";
+        RecordProperty("rmse_inside_" + std::to_string(int(focus_mm)), std::to_string(e.inside));
+        RecordProperty("rmse_band_" + std::to_string(int(focus_mm)), std::to_string(e.band));
+        // Measured at 128 px, 4×4-supersampled pinhole, 144 spp reference: inside 0.0028–0.0041, band 0.016–0.017.
+        EXPECT_LT(e.inside, 0.008) << "focus " << focus_mm;
+        // Away from silhouettes the flat method is exact up to noise; at them it is not (the deep issue's target).
+        EXPECT_GT(e.band, e.inside) << "focus " << focus_mm;
+    }
+}
+
+}  // namespace
