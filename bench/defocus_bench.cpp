@@ -73,6 +73,7 @@ void defocusFrame(benchmark::State& state, int width, int height)
     const double fNumber = kFStops[state.range(0)];
     const OIIO::ImageBuf& src = frame(width, height);
     focus::DefocusOptions options;
+    options.method = focus::DefocusMethod::Potmesil;  // eq. 22: the processor of Table 2
     options.psf.kind = focus::PsfKind::Disc;
     focus::DefocusStats stats;
     options.stats = &stats;

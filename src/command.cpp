@@ -70,6 +70,42 @@ bool Modifiers::getInt(const std::string& key, int& value, std::string* error) c
     return true;
 }
 
+bool Modifiers::getNumbers(const std::string& key, size_t count, std::vector<double>& values,
+                           std::string* error) const
+{
+    if (!has(key))
+        return true;
+    const std::string text = get(key);
+    std::vector<double> parsed;
+    for (const std::string& item : OIIO::Strutil::splits(text, ",")) {
+        char* end = nullptr;
+        const double value = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(value)) {
+            if (error)
+                *error = key + "=" + text + ": '" + item + "' is not a number";
+            return false;
+        }
+        parsed.push_back(value);
+    }
+    const bool fits = count ? parsed.size() == count : parsed.size() == 1 || parsed.size() == 3;
+    if (!fits) {
+        if (error)
+            *error = key + "=" + text + (count ? " must be " + std::to_string(count) + " numbers" : " must be 1 or 3 numbers");
+        return false;
+    }
+    values = parsed;
+    return true;
+}
+
+bool Modifiers::getVector(const std::string& key, Imath::V3d& v, std::string* error) const
+{
+    std::vector<double> xyz{v.x, v.y, v.z};
+    if (!getNumbers(key, 3, xyz, error))
+        return false;
+    v = Imath::V3d(xyz[0], xyz[1], xyz[2]);
+    return true;
+}
+
 Session::Session(std::ostream& out_, std::ostream& err_) : out(out_), err(err_) {}
 
 const ColorConfig* Session::colorConfig()
@@ -85,11 +121,58 @@ const ColorConfig* Session::colorConfig()
     return color.get();
 }
 
+namespace {
+
+/// Length of the well-formed UTF-8 sequence at text[i] (a multi-byte character), 0 when there is none.
+size_t utf8SequenceLength(const std::string& text, size_t i)
+{
+    const unsigned char lead = static_cast<unsigned char>(text[i]);
+    size_t length = 0;
+    if (lead >= 0xc2 && lead <= 0xdf)
+        length = 2;
+    else if (lead >= 0xe0 && lead <= 0xef)
+        length = 3;
+    else if (lead >= 0xf0 && lead <= 0xf4)
+        length = 4;
+    if (length == 0 || i + length > text.size())
+        return 0;
+    for (size_t k = 1; k < length; ++k)
+        if ((static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80)
+            return 0;
+    return length;
+}
+
+/// `text` with control characters and bytes that are not UTF-8 written as \xNN: one line, whatever a damaged
+/// file put in a library's message.
+std::string printableLine(const std::string& text)
+{
+    std::string line;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (const size_t n = c >= 0x80 ? utf8SequenceLength(text, i) : 0) {
+            line.append(text, i, n);
+            i += n - 1;
+        } else if (c >= 0x20 && c != 0x7f && c < 0x80)
+            line += char(c);
+        else
+            line += OIIO::Strutil::fmt::format("\\x{:02x}", c);
+    }
+    return line;
+}
+
+}  // namespace
+
 bool Session::fail(const std::string& message)
 {
     if (error_.empty())
-        error_ = message;
+        error_ = printableLine(message);
     return false;
+}
+
+void Session::warn(const std::string& message)
+{
+    if (verbosity >= 1)
+        err << "focustool: warning: " << printableLine(message) << "\n";
 }
 
 StackImage* Session::top(const std::string& command, size_t needed)

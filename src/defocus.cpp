@@ -8,6 +8,8 @@
 #include <limits>
 
 #include "detail/channel_groups.h"
+#include "detail/defocus_setup.h"
+#include "detail/layered_defocus.h"
 #include "detail/sample_levels.h"
 #include "detail/scatter.h"
 
@@ -22,8 +24,11 @@ int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, 
         if (index >= 0)
             return index;
     }
+    for (int c = 0; requested.empty() && c < spec.nchannels; ++c)
+        if (OIIO::Strutil::ends_with(spec.channel_name(c), ".Z"))
+            return c;
     if (error)
-        *error = (requested.empty() ? std::string("no depth channel (Z or depth.Z)")
+        *error = (requested.empty() ? std::string("no depth channel (Z or depth.Z, or any *.Z)")
                                     : "no depth channel \"" + requested + "\"")
                  + " among the channels " + OIIO::Strutil::join(spec.channelnames, ", ");
     return -1;
@@ -48,6 +53,13 @@ double sampleCocRadius_px(const Lens& lens, double sceneDepth, int inputWidth_px
     return std::isfinite(diameter_px) ? 0.5 * diameter_px / supersample : std::numeric_limits<double>::quiet_NaN();
 }
 
+std::optional<DefocusMethod> parseDefocusMethod(const std::string& name)
+{
+    if (name == "layered") return DefocusMethod::Layered;
+    if (name == "potmesil") return DefocusMethod::Potmesil;
+    return std::nullopt;
+}
+
 namespace {
 
 bool positiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
@@ -56,10 +68,11 @@ bool positiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
 bool checkRequest(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options, std::string* error)
 {
     const std::string lensProblem = validateLens(lens);
+    const bool potmesil = options.method == DefocusMethod::Potmesil;
     if (!src.initialized())
         *error = "no input image";
-    else if (src.deep())
-        *error = "the input is a deep image; defocus needs a flat one";
+    else if (src.deep() && potmesil)
+        *error = "the input is a deep image; method=potmesil needs a flat one (method=layered takes both)";
     else if (!lensProblem.empty())
         *error = "lens: " + lensProblem;
     else if (options.supersample < 1)
@@ -72,174 +85,24 @@ bool checkRequest(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOpti
         *error = "per-channel wavelengths need three values (R, G, B)";
     else if (!std::all_of(options.channelWavelengths_nm.begin(), options.channelWavelengths_nm.end(), positiveFinite))
         *error = "per-channel wavelengths must be positive numbers of nm";
+    else if (potmesil && (options.cocChannel || options.focusMatte))
+        *error = "the coc and focus-matte outputs come with method=layered";
+    else if (!positiveFinite(options.slabWidth_px) || !positiveFinite(options.slabRelativeWidth))
+        *error = "the slab widths must be positive numbers";
+    else
+        *error = validateDepthInterpretation(options.depth);
     return error->empty();
 }
 
-/// The input's spec with every size and origin divided by s, in float.
-bool outputSpec(const OIIO::ImageSpec& in, int s, OIIO::ImageSpec& out, std::string* error)
-{
-    for (int v : {in.x, in.y, in.width, in.height, in.full_x, in.full_y, in.full_width, in.full_height})
-        if (v % s != 0) {
-            *error = OIIO::Strutil::fmt::format(
-                "supersample={} needs the image's size and origin to be multiples of {} (data window {}x{}{:+d}{:+d}, "
-                "display window {}x{}{:+d}{:+d})",
-                s, s, in.width, in.height, in.x, in.y, in.full_width, in.full_height, in.full_x, in.full_y);
-            return false;
-        }
-    out = in;
-    out.x /= s, out.y /= s, out.width /= s, out.height /= s;
-    out.full_x /= s, out.full_y /= s, out.full_width /= s, out.full_height /= s;
-    out.tile_width = out.tile_height = out.tile_depth = 0;
-    out.set_format(OIIO::TypeFloat);
-    return true;
-}
-
-/// True when buf's pixels are local, float and contiguous: they can be read or written in place.
-bool hasFloatPixels(const OIIO::ImageBuf& buf)
-{
-    const OIIO::stride_t pixelBytes = OIIO::stride_t(buf.nchannels()) * OIIO::stride_t(sizeof(float));
-    return buf.localpixels() && buf.spec().format == OIIO::TypeFloat && buf.pixel_stride() == pixelBytes
-           && buf.scanline_stride() == pixelBytes * buf.spec().width;
-}
-
-/// The samples' values: src's own pixels when they are float in memory, else a float copy.
-bool readSamples(const OIIO::ImageBuf& src, int supersample, detail::SampleField& field, std::string* error)
-{
-    field.window = src.roi();
-    field.supersample = supersample;
-    field.channels = src.nchannels();
-    if (hasFloatPixels(src)) {
-        field.values = static_cast<const float*>(src.localpixels());
-        return true;
-    }
-    field.ownedValues.resize(field.sampleCount() * size_t(field.channels));
-    if (!src.get_pixels(field.window, OIIO::TypeFloat, field.ownedValues.data())) {
-        *error = "cannot read the input's pixels: " + src.geterror();
-        return false;
-    }
-    field.values = field.ownedValues.data();
-    return true;
-}
-
-struct Banks {
-    std::vector<PsfBank> banks;
-    std::vector<detail::ChannelGroup> groups;
-};
-
-/// One bank per wavelength group, covering the field's CoC range (Fig. 10).
-bool buildBanks(const OIIO::ImageSpec& inSpec, int depthChannel, const Lens& lens, const DefocusOptions& options,
-                const detail::CocRange& range, int nthreads, Banks& banks, std::string* error)
-{
-    const std::vector<detail::WavelengthGroup> wavelengthGroups = detail::groupChannelsByWavelength(
-        inSpec, depthChannel, options.channelWavelengths_nm, options.psf.wavelength_nm);
-    PsfBankOptions bankOptions = options.bank;
-    bankOptions.subpixelPhases = options.supersample;
-    bankOptions.nthreads = nthreads;
-    banks.banks.reserve(wavelengthGroups.size());  // the groups point at the banks
-    for (const detail::WavelengthGroup& wg : wavelengthGroups) {
-        PsfParams params = options.psf;
-        params.wavelength_nm = wg.wavelength_nm;
-        // The tables are in output pixels, so the PSF sees the output's width (Lommel's v per pixel, eq. 17).
-        std::shared_ptr<const Psf> psf = makePsf(params, lens, inSpec.full_width / options.supersample, error);
-        if (!psf)
-            return false;
-        banks.banks.push_back(PsfBank::build(psf, range.minRadius_px, range.maxRadius_px, bankOptions));
-        banks.groups.push_back({wg.channels, &banks.banks.back()});
-    }
-    return true;
-}
-
-/// A circle wider than the frame's diagonal spreads each sample thinly over all of it and needs tables of
-/// billions of entries: almost always depth in other units than the lens's.
-bool checkCocSize(const detail::CocRange& range, const OIIO::ImageSpec& outSpec, const Lens& lens, std::string* error)
-{
-    const double diagonal_px = std::hypot(double(outSpec.full_width), double(outSpec.full_height));
-    if (2.0 * range.maxRadius_px <= diagonal_px)
-        return true;
-    *error = OIIO::Strutil::fmt::format(
-        "the largest circle of confusion ({:.0f} px) is wider than the image's diagonal ({:.0f} px): are the depth "
-        "values in {} (the lens's scene units)?",
-        2.0 * range.maxRadius_px, diagonal_px, lengthUnitName(lens.sceneUnits));
-    return false;
-}
-
-/// Data channels of each output pixel from the input sample nearest its centre (input x = s·j + (s − 1)/2).
-void passThroughDataChannels(const detail::SampleField& field, const OIIO::ROI& region,
-                             const std::vector<int>& channels, const detail::OutputPixels& out)
-{
-    const int s = field.supersample;
-    for (int y = region.ybegin; y < region.yend; ++y)
-        for (int x = region.xbegin; x < region.xend; ++x) {
-            const size_t sample = field.sampleIndex(x * s + (s - 1) / 2, y * s + (s - 1) / 2);
-            float* pixel = out.pixel(region, x, y);
-            for (int c : channels)
-                pixel[c] = field.values[sample * size_t(field.channels) + size_t(c)];
-        }
-}
-
-/// dst ready to receive the region: allocated from outSpec when empty (uninitialised pixels when the region
-/// covers it all, since every channel of every pixel is then written), else checked to hold the region.
-bool prepareDestination(OIIO::ImageBuf& dst, const OIIO::ImageSpec& outSpec, const OIIO::ROI& region)
-{
-    if (!dst.initialized()) {
-        dst.reset(outSpec, region == outSpec.roi() ? OIIO::InitializePixels::No : OIIO::InitializePixels::Yes);
-        return true;
-    }
-    if (dst.nchannels() == outSpec.nchannels && dst.roi().contains(region))
-        return true;
-    dst.errorfmt("dst ({} channels, {}x{}) cannot hold the defocused region ({} channels, {}x{})", dst.nchannels(),
-                 dst.spec().width, dst.spec().height, outSpec.nchannels, region.width(), region.height());
-    return false;
-}
-
-/// Where the scatter writes: straight into dst when its pixels are float in memory and are not the samples
-/// being read (dst may be src), else into `staging`, copied into dst afterwards.
-detail::OutputPixels outputPixels(OIIO::ImageBuf& dst, const OIIO::ROI& region, const detail::SampleField& field,
-                                  std::vector<float>& staging)
-{
-    const size_t channels = size_t(dst.nchannels());
-    if (hasFloatPixels(dst) && dst.localpixels() != static_cast<const void*>(field.values))
-        return {static_cast<float*>(dst.pixeladdr(region.xbegin, region.ybegin)), channels,
-                size_t(dst.scanline_stride()) / sizeof(float)};
-    staging.resize(region.npixels() * channels);
-    return {staging.data(), channels, size_t(region.width()) * channels};
-}
-
-/// The output pixels to compute: `roi` within the output's data window (empty when they do not meet), all channels.
-OIIO::ROI outputRegion(const OIIO::ROI& roi, const OIIO::ImageSpec& outSpec)
-{
-    OIIO::ROI region = roi.defined() ? OIIO::roi_intersection(roi, outSpec.roi()) : outSpec.roi();
-    region.xend = std::max(region.xbegin, region.xend);
-    region.yend = std::max(region.ybegin, region.yend);
-    region.chbegin = 0, region.chend = outSpec.nchannels;
-    return region;
-}
-
-void recordStats(const Banks& banks, const detail::CocRange& range, double scatterSeconds, DefocusStats& stats)
-{
-    stats = DefocusStats{};
-    for (const PsfBank& bank : banks.banks) {
-        stats.bankLevels = std::max(stats.bankLevels, bank.levelCount());
-        stats.bankSeconds += bank.buildSeconds();
-        stats.maxNeighbourDifference = std::max(stats.maxNeighbourDifference, bank.measuredNeighbourDifference());
-        stats.bankBytes += bank.memoryBytes();
-    }
-    stats.scatterSeconds = scatterSeconds;
-    stats.maxCocDiameter_px = 2.0 * range.maxRadius_px;
-    stats.samples = range.usable;
-    stats.skippedSamples = range.skipped;
-}
-
-}  // namespace
-
-bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
-             OIIO::ROI roi, int nthreads)
+/// Eq. 22 over a flat image whose depth is planar in the lens's units.
+bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+                     OIIO::ROI roi, int nthreads)
 {
     std::string error;
     OIIO::ImageSpec outSpec;
     detail::SampleField field;
-    if (!checkRequest(src, lens, options, &error) || !outputSpec(src.spec(), options.supersample, outSpec, &error)
-        || !readSamples(src, options.supersample, field, &error)) {
+    if (!detail::outputSpec(src.spec(), options.supersample, outSpec, &error)
+        || !detail::readSamples(src, options.supersample, field, &error)) {
         dst.errorfmt("{}", error);
         return false;
     }
@@ -252,9 +115,10 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
     if (options.progress)
         options.progress(0.0f);
     const detail::CocRange range = detail::measureCocRange(field, coc, nthreads);
-    Banks banks;
-    if (!checkCocSize(range, outSpec, lens, &error)
-        || !buildBanks(inSpec, coc.depthChannel, lens, options, range, nthreads, banks, &error)) {
+    detail::Banks banks;
+    if (!detail::checkCocSize(range.maxRadius_px, outSpec, lens, &error)
+        || !detail::buildBanks(inSpec, coc.depthChannel, inSpec.full_width / options.supersample, lens, options,
+                               range.minRadius_px, range.maxRadius_px, nthreads, banks, &error)) {
         dst.errorfmt("{}", error);
         return false;
     }
@@ -264,23 +128,54 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
     detail::ScatterJob job;
     job.field = &field;
     job.groups = &banks.groups;
-    job.region = outputRegion(roi, outSpec);
+    job.region = detail::outputRegion(roi, outSpec.roi(), outSpec);
     job.normalize = options.normalize;
     job.progress = options.progress;
     job.nthreads = nthreads;
     std::vector<float> staging;
-    if (!prepareDestination(dst, outSpec, job.region))
+    if (!detail::prepareDestination(dst, outSpec, job.region))
         return false;
-    job.out = outputPixels(dst, job.region, field, staging);
+    job.out = detail::outputPixels(dst, job.region, field.values, staging);
     detail::scatter(job);
-    passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel), job.out);
+    detail::passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel),
+                                    coc.depthChannel, job.out);
     if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))
         return false;
-    if (options.stats)
-        recordStats(banks, range, scatterTimer(), *options.stats);
+    if (options.stats) {
+        DefocusStats& stats = *options.stats;
+        stats = DefocusStats{};
+        detail::recordBankStats(banks, stats);
+        stats.scatterSeconds = scatterTimer();
+        stats.maxCocDiameter_px = 2.0 * range.maxRadius_px;
+        stats.samples = range.usable;
+        stats.skippedSamples = range.skipped;
+    }
     if (options.progress)
         options.progress(1.0f);
     return true;
+}
+
+}  // namespace
+
+bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+             OIIO::ROI roi, int nthreads)
+{
+    std::string error;
+    if (!checkRequest(src, lens, options, &error)) {
+        dst.errorfmt("{}", error);
+        return false;
+    }
+    if (options.method == DefocusMethod::Layered)
+        return detail::defocusLayered(dst, src, lens, options, roi, nthreads);
+    if (options.depth.isIdentity())
+        return defocusPotmesil(dst, src, lens, options, roi, nthreads);
+    OIIO::ImageBuf planar;
+    const int depthChannel = findDepthChannel(src.spec(), options.depthChannel, &error);
+    if (depthChannel < 0 || !convertDepth(planar, src, depthChannel, options.depth, lens, {}, nthreads)) {
+        dst.errorfmt("{}", depthChannel < 0 ? error : planar.geterror());
+        return false;
+    }
+    return defocusPotmesil(dst, planar, lens, options, roi, nthreads);
 }
 
 }  // namespace focus

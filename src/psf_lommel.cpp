@@ -1,6 +1,7 @@
 // The defocused diffraction pattern of a circular aperture (eqs. 14–19), physically scaled: u = κ·R and
 // v = κ·r for a CoC radius R and an image-plane distance r in pixels, κ = lommelVPerPixel (eqs. 17–19). In
 // focus it is the lens's real Airy disc; far from focus a disc of radius R with Fresnel rings.
+#include <algorithm>
 #include <cmath>
 
 #include "detail/lommel_march.h"
@@ -16,9 +17,11 @@ constexpr double kPi = 3.14159265358979323846;
 /// of the energy 4π at u = 0 (Airy: 1 − J0² − J1² at v = 8π), and less is lost as u grows (1.1 % at u = 500,
 /// 0.75 % at u = 2448). PsfBank's normalisation (eq. 24) restores the total.
 constexpr double kSkirt_v = 8.0 * kPi;
-/// Shell width: what the pixel integration needs to follow the pixels' share of each circle (eq. 23), whatever
-/// the rings inside a shell; their moments are integrated exactly (radial_profile.h).
+/// Shells are as fine as the pixel integration needs to follow each pixel's share of the circles (eq. 23),
+/// whatever the rings inside them, whose moments are integrated exactly (radial_profile.h): 1/32 px, and at least
+/// 128 over the support, where the lens's Airy core is a fraction of a pixel and its peak meets a pixel's side.
 constexpr double kShellWidth_px = 1.0 / 32.0;
+constexpr double kMinShells = 128.0;
 /// Near focus, where a march would need panels finer than the chirp, the series (lommel::intensity) serve on
 /// panels of one v with 4 Gauss points: the pattern's rings are ≥ π wide in v, so a panel meets them to ~1e-8.
 constexpr double kSeriesPanel_v = 1.0;
@@ -39,20 +42,30 @@ protected:
     RadialProfile profile(double cocRadius_px) const override
     {
         const double u = vPerPixel_ * cocRadius_px, support_px = radialSupport_px(cocRadius_px);
-        if (u >= LommelMarch::kMarchFromU) {
-            const ShellLayout layout{support_px, kShellWidth_px, LommelMarch::kMaxPanel_v / vPerPixel_};
-            LommelMarch march(u, vPerPixel_ * panelWidth_px(layout));
-            return profileFromPanels([&](double, double, double* intensity) { march.nextPanel(intensity); },
-                                     LommelMarch::rule(), layout);
-        }
-        static const GaussLegendre rule(kSeriesPoints);
-        return profileFromPoints([&](double r) { return lommel::intensity(u, vPerPixel_ * r); }, rule,
-                                 {support_px, kShellWidth_px, kSeriesPanel_v / vPerPixel_});
+        const double shell_px = std::min(kShellWidth_px, support_px / kMinShells);
+        if (u >= LommelMarch::kMarchFromU)
+            return marchedProfile(u, {support_px, shell_px, LommelMarch::kMaxPanel_v / vPerPixel_});
+        return seriesProfile(u, {support_px, shell_px, kSeriesPanel_v / vPerPixel_});
     }
     /// At R = 0 the pattern is the Airy disc of the lens, not a point.
     bool isPoint(double) const override { return false; }
 
 private:
+    /// O(1) per node: eq. 14 integrated along v (lommel_march.h).
+    RadialProfile marchedProfile(double u, const ShellLayout& layout) const
+    {
+        LommelMarch march(u, vPerPixel_ * panelWidth_px(layout));
+        return profileFromPanels([&](double, double, double* intensity) { march.nextPanel(intensity); },
+                                 LommelMarch::rule(), layout);
+    }
+
+    /// O(v) per node, but near focus v stays below u + 8π < 16π.
+    RadialProfile seriesProfile(double u, const ShellLayout& layout) const
+    {
+        static const GaussLegendre rule(kSeriesPoints);
+        return profileFromPoints([&](double r) { return lommel::intensity(u, vPerPixel_ * r); }, rule, layout);
+    }
+
     double vPerPixel_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/strutil.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "detail/film.h"
@@ -22,19 +23,50 @@ struct SceneLens {
     double apertureRadius;  ///< (F/n) / 2
 };
 
-/// Ray `s` of pixel (x, y): from a point of the lens disc through the point of the focus plane that the film
-/// point's pinhole ray meets. Film and lens points come from two differently seeded multi-jittered patterns.
+/// Point `s` of pixel (x, y)'s multi-jittered pattern on the lens, on the unit disc.
+Imath::V2d lensSample(const ThinLensOptions& options, int x, int y, int s)
+{
+    return detail::concentricDisc(
+        detail::correlatedMultiJitter(s, options.samplesPerPixel, detail::hashPixel(x, y, options.seed, 2)));
+}
+
+/// The ray from lens point `onLens` (unit disc) through the point of the focus plane that the pinhole ray of
+/// film point `onFilm` (pixel units) meets.
+detail::Ray thinLensRay(const detail::Film& film, const SceneLens& lens, const Imath::V2d& onFilm,
+                        const Imath::V2d& onLens)
+{
+    const Imath::V3d focusPoint = film.pinholeDirection(onFilm.x, onFilm.y) * lens.focusDepth;
+    const Imath::V3d lensPoint(lens.apertureRadius * onLens.x, lens.apertureRadius * onLens.y, 0.0);
+    // Scaled to z = 1, so that t along it is planar depth as for the pinhole rays.
+    return film.worldRay(lensPoint, (focusPoint - lensPoint) / lens.focusDepth);
+}
+
+/// Ray `s` of pixel (x, y): film and lens points come from two differently seeded multi-jittered patterns.
 detail::Ray thinLensRay(const detail::Film& film, const SceneLens& lens, const ThinLensOptions& options, int x,
                         int y, int s)
 {
     const Imath::V2d onFilm =
         detail::correlatedMultiJitter(s, options.samplesPerPixel, detail::hashPixel(x, y, options.seed, 1));
-    const Imath::V2d onLens = detail::concentricDisc(
-        detail::correlatedMultiJitter(s, options.samplesPerPixel, detail::hashPixel(x, y, options.seed, 2)));
-    const Imath::V3d focusPoint = film.pinholeDirection(x + onFilm.x, y + onFilm.y) * lens.focusDepth;
-    const Imath::V3d lensPoint(lens.apertureRadius * onLens.x, lens.apertureRadius * onLens.y, 0.0);
-    // Scaled to z = 1, so that t along it is planar depth as for the pinhole rays.
-    return film.worldRay(lensPoint, (focusPoint - lensPoint) / lens.focusDepth);
+    return thinLensRay(film, lens, Imath::V2d(x + onFilm.x, y + onFilm.y), lensSample(options, x, y, s));
+}
+
+/// The variance, mean over R, G, B, of the radiance the rays from the pixel's centre through its lens points
+/// bring: the integrand of the aperture integral alone, without the film's part (Soler et al. 2009 §4.1).
+float lensVariance(const Scene& scene, const detail::Film& film, const SceneLens& lens,
+                   const ThinLensOptions& options, int x, int y, detail::TraceContext& context)
+{
+    const int n = options.samplesPerPixel;
+    const Imath::V2d centre(x + 0.5, y + 0.5);
+    Imath::V3d sum(0.0), squares(0.0);
+    for (int s = 0; s < n; ++s) {
+        const detail::Ray ray = thinLensRay(film, lens, centre, lensSample(options, x, y, s));
+        const Imath::C3f c = detail::traceCameraRay(scene, ray, context).colour;
+        const Imath::V3d l(c.x, c.y, c.z);
+        sum += l;
+        squares += l * l;
+    }
+    const Imath::V3d spread = squares - sum * sum / double(n);  // Σ(L − L̄)² per channel
+    return n > 1 ? float(std::max(0.0, (spread.x + spread.y + spread.z) / (3.0 * (n - 1)))) : 0.0f;
 }
 
 }  // namespace
@@ -69,7 +101,10 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
     }
     const double unit_mm = millimetresPer(scene.units);
     const SceneLens sceneLens{lens.focusDistance_mm / unit_mm, 0.5 * lens.apertureDiameter_mm() / unit_mm};
-    OIIO::ImageSpec spec = detail::filmSpec(scene, film, {"R", "G", "B", "A"});
+    std::vector<std::string> channels = {"R", "G", "B", "A"};
+    if (options.lensVariance)
+        channels.push_back("lensvariance");
+    OIIO::ImageSpec spec = detail::filmSpec(scene, film, channels);
     // OpenEXR's standard "focus" (metres) and "aperture" (f-number), which OIIO calls "FNumber" as in Exif.
     spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));
     spec.attribute("FNumber", float(lens.fNumber));
@@ -86,8 +121,9 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
             alpha += r.alpha;
         }
         colour /= float(n);
-        const float pixel[4] = {colour.x, colour.y, colour.z, float(alpha / n)};
-        image.setpixel(x, y, pixel, 4);
+        const float variance = options.lensVariance ? lensVariance(scene, film, sceneLens, options, x, y, context) : 0;
+        const float pixel[5] = {colour.x, colour.y, colour.z, float(alpha / n), variance};
+        image.setpixel(x, y, pixel, int(channels.size()));
     });
     counter.report(options.stats);
     dst = std::move(image);

@@ -11,6 +11,7 @@
 #include <random>
 #include <thread>
 
+#include "defocus_helpers.h"
 #include "test_support.h"
 
 namespace {
@@ -19,25 +20,9 @@ using focus::test::makeImage;
 using focus::test::scratchDir;
 using focus::test::writeExr;
 
-/// A 2 mm film back: a test image a few dozen pixels wide then shows circles of confusion of several pixels.
-focus::Lens testLens()
-{
-    focus::Lens lens;
-    lens.focalLength_mm = 50.0;
-    lens.fNumber = 2.0;
-    lens.focusDistance_mm = 2000.0;
-    lens.sensorWidth_mm = 2.0;
-    return lens;
-}
+focus::Lens testLens() { return focus::test::smallFilmLens(); }
 
-/// Depth (m) of a sample whose signed CoC radius is cocRadius_px output pixels, inverting
-/// C = (F/n)·F·(1/z_f − 1/z) of the fixed-field-of-view model.
-double depthForCocRadius(const focus::Lens& lens, double cocRadius_px, int inputWidth_px, int supersample = 1)
-{
-    const double coc_mm = 2.0 * cocRadius_px * supersample * lens.sensorWidth_mm / inputWidth_px;
-    const double inverseDepth = 1.0 / lens.focusDistance_mm - coc_mm / (lens.apertureDiameter_mm() * lens.focalLength_mm);
-    return 1.0 / inverseDepth / 1000.0;
-}
+using focus::test::depthForCocRadius;
 
 const std::vector<std::string> kRgbaz = {"R", "G", "B", "A", "Z"};
 
@@ -93,9 +78,11 @@ std::vector<float> pixelsOf(const OIIO::ImageBuf& buf)
     return pixels;
 }
 
+/// Eq. 22's processor: these tests pin the paper's normalised scatter (the layered one has tests of its own).
 focus::DefocusOptions optionsFor(focus::PsfKind kind)
 {
     focus::DefocusOptions options;
+    options.method = focus::DefocusMethod::Potmesil;
     options.psf.kind = kind;
     options.psf.blades = 5;
     return options;

@@ -1,6 +1,8 @@
-// Tests of src/lommel.cpp and src/detail/bessel.cpp: the defocused diffraction pattern (eqs. 14–20).
+// Tests of src/lommel.cpp, src/detail/bessel.cpp and src/detail/lommel_march.cpp: the defocused diffraction
+// pattern (eqs. 14–20).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "detail/bessel.h"
+#include "detail/lommel_march.h"
 #include "focus/lommel.h"
 
 namespace focus {
@@ -84,6 +87,57 @@ TEST(LommelBessel, SatisfiesNeumannSumsAtLargeArguments)
         EXPECT_NEAR(j[0], std::cyl_bessel_j(0.0, x), 1e-12) << "x = " << x;  // low orders: asymptotics are fine
         EXPECT_NEAR(j[1], std::cyl_bessel_j(1.0, x), 1e-12) << "x = " << x;
     }
+}
+
+TEST(LommelBessel, J1AgreesWithTheRecurrenceOnBothSidesOfTheHankelSwitch)
+{
+    // besselJ1 takes Hankel's expansion from x = 25. The backward recurrence rounds to ~1e-15 · √(x/100) over
+    // its long descent, so near the switch the comparison is tight and far from it the recurrence sets it.
+    double nearSwitch = 0.0, far = 0.0;
+    for (double x = 0.0; x <= 3000.0; x += x < 100.0 ? 0.0731 : 1.37) {
+        std::vector<double> j;
+        detail::besselJAllOrders(x, j);
+        double& worst = x < 100.0 ? nearSwitch : far;
+        worst = std::max(worst, std::abs(detail::besselJ1(x) - j[1]));
+    }
+    std::cout << "[ measured ] max |besselJ1 - recurrence|: " << nearSwitch << " for x < 100, " << far
+              << " for x in [100, 3000]\n";
+    EXPECT_LT(nearSwitch, 1e-15);
+    EXPECT_LT(far, 5e-15);
+}
+
+/// Largest (u/2)² |I_march − I_series| over every 7th node of a march out to the Lommel PSF's support u + 8π,
+/// in panels of at most maxPanel_v.
+double marchError(double u, double maxPanel_v)
+{
+    const double end_v = u + 8.0 * kPi;
+    const int panels = int(std::ceil(end_v / maxPanel_v));
+    const double width_v = end_v / panels;
+    detail::LommelMarch march(u, width_v);
+    const detail::GaussLegendre& rule = detail::LommelMarch::rule();
+    std::vector<double> intensity(size_t(rule.points()));
+    double worst = 0.0;
+    for (int p = 0; p < panels; ++p) {
+        march.nextPanel(intensity.data());
+        for (int i = (p * rule.points()) % 7; i < rule.points(); i += 7) {
+            const double v = (p + 0.5 * (1.0 + rule.node[size_t(i)])) * width_v;
+            worst = std::max(worst, 0.25 * u * u * std::abs(intensity[size_t(i)] - lommel::intensity(u, v)));
+        }
+    }
+    return worst;
+}
+
+TEST(LommelMarch, MatchesTheSeriesOutToThePsfSupport)
+{
+    // From where the PSF starts to march (u = 25) to u = 7344 (R = 24 px at f/1.4, 480 px wide), in the widest
+    // panels and in narrow ones (many panels carry the phases further).
+    double worst = 0.0;
+    for (double u : {detail::LommelMarch::kMarchFromU, 80.0, 600.0, 2448.0, 7344.0})
+        worst = std::max(worst, marchError(u, detail::LommelMarch::kMaxPanel_v));
+    for (double u : {80.0, 600.0})
+        worst = std::max(worst, marchError(u, 0.1));
+    std::cout << "[ measured ] max (u/2)^2 |I_march - I_series| for u in [25, 7344]: " << worst << "\n";
+    EXPECT_LT(worst, 1e-11);
 }
 
 TEST(LommelIntensity, OnAxisIsEquationTwenty)

@@ -1,4 +1,5 @@
-// Tests of src/psf*.cpp and src/detail/pixel_integration.cpp: the PSF kinds and their pixel integration (eq. 23).
+// Tests of src/psf*.cpp, src/detail/pixel_integration.cpp and src/detail/radial_profile.cpp: the PSF kinds and
+// their pixel integration (eq. 23).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include "detail/pixel_integration.h"
+#include "focus/lommel.h"
 #include "focus/psf.h"
 #include "test_support.h"
 
@@ -117,6 +119,28 @@ double worstPixelError(
                 worst = std::max(worst, std::abs(table.at(dx, dy) - reference(pixel)));
         }
     return worst;
+}
+
+/// Σ|a − b| and max |a − b| between tables normalised to sum 1 (eq. 24), aligned at their centres.
+struct TableDifference {
+    double l1, max;
+};
+
+TableDifference normalisedDifference(const PsfTable& a, const PsfTable& b)
+{
+    const double sumA = sumOf(a), sumB = sumOf(b);
+    const auto weight = [](const PsfTable& t, int dx, int dy) {
+        return std::abs(dx) <= t.radius && std::abs(dy) <= t.radius ? double(t.at(dx, dy)) : 0.0;
+    };
+    const int r = std::max(a.radius, b.radius);
+    TableDifference difference{0.0, 0.0};
+    for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+            const double d = std::abs(weight(a, dx, dy) / sumA - weight(b, dx, dy) / sumB);
+            difference.l1 += d;
+            difference.max = std::max(difference.max, d);
+        }
+    return difference;
 }
 
 std::string writeKernel(const std::string& name, int width, int height,
@@ -302,6 +326,64 @@ TEST(PsfLommel, EdgePixelsOfALargeDefocusMatchSimpson)
     }
     std::cout << "[ measured ] lommel R=16 px edge pixels vs Simpson: max relative error " << worst << "\n";
     EXPECT_LT(worst, 2e-3);
+}
+
+/// The Lommel table as the series integrated it before the march: I(u, v) at two Gauss points (Simpson's order)
+/// in every shell 0.25 wide in v, 25 shells per ring where the rings are finest, for a 1000 px image at κ v/px.
+PsfTable fineShellLommelTable(double kappa, double R, double offsetX, double offsetY)
+{
+    const double support = R + 8.0 * kPi / kappa, shell = 0.25 / kappa;
+    const detail::GaussLegendre rule(2);
+    const detail::RadialProfile shells = detail::profileFromPoints(
+        [&](double r) { return lommel::intensity(kappa * R, kappa * r); }, rule, {support, shell, shell});
+    PsfTable table;
+    detail::fillTable(support, offsetX, offsetY, false,
+                      [&](const detail::Rect& p) { return detail::integrateProfileOverRect(shells, p); }, table);
+    return table;
+}
+
+TEST(PsfLommel, TablesMatchTheFineShellSeriesIntegration)
+{
+    // κ = 306 v/px is f/1.4 on a 36 mm sensor 480 px wide (rings ~0.02 px apart at the edge), 25.7 f/8 at
+    // 1000 px and 3.2 f/16 at 4000 px; the radii run from the lens's own Airy disc to ~1500 rings, through the
+    // series (u < 25) and the march.
+    struct Case {
+        double kappa, R, offsetX, offsetY;
+    };
+    const Case cases[] = {{306.0, 0.0, 0.25, -0.125}, {306.0, 0.05, 0.25, -0.125}, {306.0, 0.3, 0.25, -0.125},
+                          {306.0, 1.0, 0.25, -0.125}, {306.0, 5.0, 0.0, 0.0},       {25.7, 0.0, -0.2, 0.45},
+                          {25.7, 0.5, -0.2, 0.45},    {25.7, 3.0, -0.2, 0.45},      {25.7, 12.0, 0.0, 0.0},
+                          {3.2, 0.0, 0.3, 0.1},       {3.2, 3.0, 0.3, 0.1},         {3.2, 12.0, 0.3, 0.1}};
+    PsfParams params;
+    params.kind = PsfKind::Lommel;
+    TableDifference worst{0.0, 0.0};
+    for (const Case& c : cases) {
+        const std::unique_ptr<Psf> psf = make(params, lensWithVPerPixel(c.kappa), 1000);
+        const PsfTable table = tableOf(*psf, c.R, c.offsetX, c.offsetY);
+        const PsfTable reference = fineShellLommelTable(c.kappa, c.R, c.offsetX, c.offsetY);
+        ASSERT_EQ(table.radius, reference.radius) << c.kappa << ", " << c.R;
+        const TableDifference d = normalisedDifference(table, reference);
+        EXPECT_LT(d.max, 1e-4) << "kappa " << c.kappa << ", R " << c.R;
+        worst = {std::max(worst.l1, d.l1), std::max(worst.max, d.max)};
+    }
+    std::cout << "[ measured ] lommel tables vs fine-shell series integration: max |difference| " << worst.max
+              << ", max L1 " << worst.l1 << "\n";
+    EXPECT_LT(worst.l1, 5e-4);  // the bank's neighbour bound is 0.02
+}
+
+TEST(PsfLommel, InterleavedRadiiGetTheTablesOfAFreshPsf)
+{
+    // Each radius's profile is kept for the sub-pixel phases that follow it; radii asked for in between must not
+    // change what a radius gets.
+    PsfParams params;
+    params.kind = PsfKind::Lommel;
+    const std::unique_ptr<Psf> psf = make(params);
+    const double radii[] = {3.0, 7.5, 3.0, 0.2, 7.5, 3.0};
+    for (size_t i = 0; i < std::size(radii); ++i) {
+        const double offset = 0.1 * double(i) - 0.25;
+        EXPECT_EQ(tableOf(*psf, radii[i], offset, 0.1).weights, tableOf(*make(params), radii[i], offset, 0.1).weights)
+            << "call " << i;
+    }
 }
 
 TEST(PsfGeometric, ZeroCocPutsAllWeightInTheSamplePixel)
@@ -529,6 +611,57 @@ TEST(PsfImage, ShrunkKernelIsPrefilteredNotAliased)
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
             EXPECT_NEAR(table.at(dx, dy), 0.5, 0.01) << dx << ", " << dy;
+}
+
+TEST(PsfImage, WeightsAreTheKernelPixelsLightInEachPixel)
+{
+    // Each kernel pixel is a uniformly lit rectangle: for a 5 × 3 kernel at R, 2R/5 · aspect wide and 2R/5 high,
+    // so a table pixel holds Σ value × overlap in x × overlap in y.
+    const auto value = [](int col, int row) { return float(1 + (col + 3 * row) % 4); };
+    const double R = 3.3, aspect = 1.4, ox = 0.3, oy = -0.2, cell = 2.0 * R / 5.0;
+    const std::unique_ptr<Psf> psf = makeImagePsf(writeKernel("ramp", 5, 3, value), 0.0, aspect);
+    const PsfTable table = tableOf(*psf, R, ox, oy);
+    const auto overlap = [](double a0, double a1, double b0, double b1) {
+        return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+    };
+    const double worst = worstPixelError(table, ox, oy, [&](const detail::Rect& p) {
+        double light = 0.0;
+        for (int row = 0; row < 3; ++row)
+            for (int col = 0; col < 5; ++col) {
+                const double x0 = (col - 2.5) * cell * aspect, y0 = (row - 1.5) * cell;
+                light += value(col, row) * overlap(p.x0, p.x1, x0, x0 + cell * aspect)
+                         * overlap(p.y0, p.y1, y0, y0 + cell);
+            }
+        return light;
+    });
+    EXPECT_LT(worst, 1e-5);  // float weights
+}
+
+TEST(PsfImage, TablesVaryContinuouslyWithTheCocRadius)
+{
+    // The bank bisects between radii whose tables differ by more than ε: tables that jumped (sub-pixel samples
+    // entering the kernel, a prefilter level switching) would drive it to its spacing floor and past ε.
+    // A hard-edged disc of radius 30 in a 64 × 64 kernel: a bokeh whose edge crosses pixels as R grows.
+    const std::string disc = writeKernel("disc", 64, 64, [](int col, int row) {
+        return std::hypot(col + 0.5 - 32.0, row + 0.5 - 32.0) <= 30.0 ? 1.0f : 0.0f;
+    });
+    std::vector<std::unique_ptr<Psf>> kernels;
+    kernels.push_back(makeImagePsf(disc));
+    kernels.push_back(makeImagePsf(disc, 30.0, 1.3));
+    const double delta = 1e-3;
+    double worst = 0.0, worstR = 0.0;
+    for (const auto& psf : kernels)
+        for (auto [ox, oy] : {std::pair{0.0, 0.0}, {0.25, 0.25}, {-0.25, 0.25}})
+            for (double R = 0.1; R <= 8.0; R += 0.0097) {
+                const double d = normalisedDifference(tableOf(*psf, R, ox, oy), tableOf(*psf, R + delta, ox, oy)).l1;
+                if (d > worst) {
+                    worst = d;
+                    worstR = R;
+                }
+            }
+    std::cout << "[ measured ] image tables at R and R + 1e-3 px, R in [0.1, 8]: max L1 " << worst << " at R = "
+              << worstR << "\n";
+    EXPECT_LT(worst, 0.01);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -40,6 +41,7 @@ std::string scratchDir()
     static std::atomic<int> counter{0};
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "focus";
+    std::replace(name.begin(), name.end(), '/', '_');  // parameterised tests: "Suite/Test.Case/Param"
     std::string dir = OIIO::Filesystem::temp_directory_path() + "/focus_test_" + std::to_string(getpid()) + "_"
                       + std::to_string(counter++) + "_" + name;
     OIIO::Filesystem::remove_all(dir);
@@ -48,10 +50,11 @@ std::string scratchDir()
     return dir;
 }
 
-RunResult runFocustool(const std::vector<std::string>& args, const std::vector<std::string>& env)
+RunResult runFocustool(const std::vector<std::string>& args, const std::vector<std::string>& env, int timeout_s)
 {
     std::string dir = scratchDir();
-    std::string cmd = "env";
+    // timeout(1) exits with 124 when the limit passes, 137 when the command then ignores SIGTERM for 5 s.
+    std::string cmd = timeout_s > 0 ? "timeout -k 5 " + std::to_string(timeout_s) + " env" : std::string("env");
     for (const auto& e : env)
         cmd += " " + shellQuote(e);
     cmd += " " + shellQuote(FOCUSTOOL_EXE);
@@ -61,6 +64,7 @@ RunResult runFocustool(const std::vector<std::string>& args, const std::vector<s
     int status = std::system(cmd.c_str());
     RunResult r;
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.timedOut = timeout_s > 0 && (r.exitCode == 124 || r.exitCode == 137);
     r.out = slurp(dir + "/out.txt");
     r.err = slurp(dir + "/err.txt");
     OIIO::Filesystem::remove_all(dir);

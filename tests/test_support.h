@@ -14,10 +14,13 @@ struct RunResult {
     int exitCode = -1;
     std::string out;
     std::string err;
+    bool timedOut = false;  ///< killed after the run's time limit
 };
 
-/// Runs the built focustool with `args` (each shell-quoted here), optional "NAME=value" environment entries.
-RunResult runFocustool(const std::vector<std::string>& args, const std::vector<std::string>& env = {});
+/// Runs the built focustool with `args` (each shell-quoted here), optional "NAME=value" environment entries and,
+/// when timeout_s > 0, a time limit after which it is killed (so a hang fails a test instead of blocking it).
+RunResult runFocustool(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+                       int timeout_s = 0);
 
 /// ../shared/data beside the project, or "" when absent (tests then GTEST_SKIP with a message).
 std::string sharedDataDir();

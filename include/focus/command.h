@@ -1,10 +1,12 @@
 // The plugin interface of focustool: a command's name, help, modifiers and run(session). Both focustool and
 // every command module include only this, so a plugin never reaches into the tool's own files.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +15,7 @@
 
 #include "focus/color.h"
 #include "focus/lens.h"
+#include "focus/volume_camera.h"
 
 namespace focus {
 
@@ -28,6 +31,11 @@ public:
     /// The value as a number; false with *error naming the key when it is not one.
     bool getNumber(const std::string& key, double& value, std::string* error) const;
     bool getInt(const std::string& key, int& value, std::string* error) const;
+    /// values ← the comma-separated numbers of `key` (left alone when it is absent): exactly `count` of them,
+    /// or with count 0 one or three (a grey or an RGB colour); false with *error naming the key otherwise.
+    bool getNumbers(const std::string& key, size_t count, std::vector<double>& values, std::string* error) const;
+    /// v ← the three numbers "x,y,z" of `key`, left alone when it is absent.
+    bool getVector(const std::string& key, Imath::V3d& v, std::string* error) const;
     const std::map<std::string, std::string>& values() const { return values_; }
 
 private:
@@ -48,19 +56,24 @@ public:
     std::vector<StackImage> stack;
     Lens lens;
     bool lensGiven = false;
+    std::optional<VolumeCamera> camera;        ///< --camera's pose and film, for the commands that render
     std::shared_ptr<const ColorConfig> color;  ///< loaded lazily by colorConfig()
     std::string colorConfigPath;               ///< --colorconfig; empty = $OCIO or the shipped config
     std::string inputColorSpace;               ///< --iscolorspace: for the next input, then cleared
     std::string outputColorSpace;              ///< --tocolorspace: for the next output, then cleared
     int verbosity = 1;                         ///< 0 = -q, 1 = normal, 2 = -v
     int nthreads = 0;
+    uint64_t maxMemory_bytes = 0;              ///< --maxmem: what reading an input may take; 0 = defaultMaxMemory_bytes()
     std::ostream& out;
     std::ostream& err;
 
     /// The colour config, loaded on first use; nullptr after reporting the error.
     const ColorConfig* colorConfig();
-    /// Records a one-line error for the command line to print and returns false.
+    /// Records a one-line error for the command line to print and returns false. Characters that are not
+    /// printable (a damaged file's channel names, a library's line breaks) are escaped, so it stays one line.
     bool fail(const std::string& message);
+    /// Prints a one-line "focustool: warning: …" on `err`, unless -q.
+    void warn(const std::string& message);
     const std::string& error() const { return error_; }
     /// The top image, or nullptr after fail() when the stack holds fewer than `needed` images.
     StackImage* top(const std::string& command, size_t needed = 1);

@@ -1,17 +1,35 @@
-// The focus processor: a linear space-variant scatter of every sample with its depth's PSF table, normalised
-// per pixel (Potmesil & Chakravarty §3.2, eq. 22). ImageBufAlgo style: errors go to dst.errorfmt().
+// The focus processor: every sample spread with the PSF table of its depth's circle of confusion (Potmesil &
+// Chakravarty §3.2). Two ways to put the spread samples together: eq. 22's normalised sum (the paper's, blind to
+// occlusion), and depth-slab layers composited front to back with `over`, which keeps occlusion and uses what
+// deep images hold behind the visible surface. ImageBufAlgo style: errors go to dst.errorfmt().
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
 
+#include "focus/depth.h"
 #include "focus/lens.h"
 #include "focus/psf.h"
 #include "focus/psf_bank.h"
 
 namespace focus {
+
+enum class DefocusMethod {
+    /// Samples sorted into slabs of similar circle of confusion; each slab spreads flux-preserving and the slabs
+    /// composite front to back with `over`. Deep and flat input; where the input lacks the surfaces a blur
+    /// uncovers (flat images, deep renders that stop at the first opaque surface), they are in-filled from
+    /// neighbouring pixels of the same slab: an estimate.
+    Layered,
+    /// Eq. 22: Σ h·f / Σ h per pixel, every sample of a flat image. Exact for a single depth plane; at
+    /// silhouettes a blurred foreground stays hard-edged and a blurred background bleeds over a sharp one.
+    Potmesil,
+};
+
+/// "layered", "potmesil"; nullopt otherwise.
+std::optional<DefocusMethod> parseDefocusMethod(const std::string& name);
 
 struct DefocusStats {
     int bankLevels = 0;                   ///< levels of the bank (the largest, with per-channel wavelengths)
@@ -22,9 +40,18 @@ struct DefocusStats {
     size_t bankBytes = 0;
     long long samples = 0;                ///< input samples spread
     long long skippedSamples = 0;         ///< input samples whose depth is not a positive finite number
+    // Layered only:
+    int slabs = 0;                        ///< depth slabs holding fragments
+    long long fragments = 0;              ///< samples after volume samples were cut where slabs meet
+    long long filledFragments = 0;        ///< in-filled estimates of surfaces the input does not hold
+    long long splitEdges = 0;             ///< anti-aliased edge pixels of a flat input split into two samples
+    double sampleSeconds = 0.0;           ///< reading the input into tidy deep samples
+    double fragmentSeconds = 0.0;         ///< sorting the samples into slabs
+    double inFillSeconds = 0.0;
 };
 
 struct DefocusOptions {
+    DefocusMethod method = DefocusMethod::Layered;
     PsfParams psf;
     /// The tables' ladder and interpolation; defocus() sets subpixelPhases to `supersample` and nthreads to its own.
     PsfBankOptions bank;
@@ -33,8 +60,22 @@ struct DefocusOptions {
     std::vector<double> channelWavelengths_nm;
     /// Input samples per output pixel along each axis (the paper's 1025² samples → 512² pixels is ≈ 2).
     int supersample = 1;
-    /// Depth channel name; empty = "Z", else "depth.Z".
+    /// Depth channel name of a flat input; empty = "Z", else "depth.Z", else the first "*.Z".
     std::string depthChannel;
+    /// How the input stores depth (flat and deep); the processors see planar depth in the lens's units.
+    DepthInterpretation depth;
+    /// Layered only: the slabs' width in CoC radius near focus (px), and relative to the radius far from it.
+    double slabWidth_px = 1.0;
+    double slabRelativeWidth = 0.125;
+    /// Layered only: estimate what the input lacks from neighbouring pixels (false: leave it empty): surfaces
+    /// hidden behind opaque samples and outside the frame, and, for flat input, the far side of anti-aliased
+    /// edge pixels (split into a partial near sample over the far one).
+    bool inFill = true;
+    /// Layered only: add a channel "coc", the signed CoC diameter (px, negative in front of focus) of what each
+    /// output pixel shows (alpha-weighted), and "focus", the coverage of the pixel by surfaces within the lens's
+    /// depth of field (depthOfField()), premultiplied like colour.
+    bool cocChannel = false;
+    bool focusMatte = false;
     /// true: eq. 22, divide the numerators by the common denominator. false: keep the numerators (flux-preserving).
     bool normalize = true;
     /// Called with the fraction done (0–1) from the calling thread; may be empty.
@@ -42,8 +83,8 @@ struct DefocusOptions {
     DefocusStats* stats = nullptr;
 };
 
-/// Index of the depth channel of `spec`: `requested` when given, else "Z", else "depth.Z". −1 when none, with
-/// a one-line reason in *error.
+/// Index of the depth channel of `spec`: `requested` when given, else "Z", else "depth.Z", else the first
+/// channel named "*.Z". −1 when none, with a one-line reason in *error.
 int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, std::string* error);
 
 /// True for channels that are carried through unchanged rather than spread: depth (a last component Z, ZBack or
@@ -57,15 +98,29 @@ bool isDataChannel(const std::string& channelName);
 /// finite number.
 double sampleCocRadius_px(const Lens& lens, double sceneDepth, int inputWidth_px, int supersample);
 
-/// dst ← src refocused through `lens`. Every channel but depth and ids (alpha included) is spread with the PSF
-/// table of its sample's circle of confusion; depth and ids are passed through from the pinhole samples (each
-/// output pixel takes the sample nearest its centre, the lower-left one of the central four when supersample is
-/// even). Samples whose depth is not a positive finite number spread nothing. A pixel no sample reaches is 0.
+/// dst ← src refocused through `lens`, by options.method.
+///
+/// Potmesil (flat src only): every channel but depth and ids (alpha included) is spread with the PSF table of
+/// its sample's circle of confusion and normalised per pixel (eq. 22); depth and ids are passed through from the
+/// pinhole samples (each output pixel takes the sample nearest its centre, the lower-left one of the central four
+/// when supersample is even). Samples whose depth is not a positive finite number spread nothing. A pixel no
+/// sample reaches is 0. The output covers src's data window.
+///
+/// Layered (flat or deep src): src becomes tidy deep samples (toDeepSamples; a flat pixel is one sample, a flat
+/// image without alpha is opaque); each sample belongs to the slab of its CoC radius and spreads there, weighted
+/// by the transmittance of the pixel's samples in front of it within the slab; the spread slabs composite front
+/// to back with `over` (each colour channel under its own alpha, AR for R when there is one). With inFill, the
+/// slabs continue from neighbouring pixels under opaque samples that end a pixel's list and outside the frame.
+/// The output covers src's display window (blur reaches past the data window) with premultiplied colour and
+/// alpha: for flat src its channels, data channels passed through as above (+inf depth, 0 ids outside the data
+/// window); for deep src its colour and alpha channels; then coc and focus when asked. +inf depth is infinitely
+/// far (the CoC of infinity).
+///
 /// With supersample = s the input is s× the output along each axis (its size and origin multiples of s) and
 /// input sample ix lands at output x = (ix + 0.5)/s − 0.5. `roi` selects output pixels (all channels are
-/// computed); an uninitialised dst gets the input's spec scaled by 1/s, in float. A circle of confusion wider
-/// than the output's diagonal is refused (almost always depth in the wrong units).
-/// Deterministic: the result does not depend on nthreads, bit for bit.
+/// computed); an uninitialised dst gets the output spec, in float. A circle of confusion wider than the output's
+/// diagonal is refused (almost always depth in the wrong units). Deterministic: the result does not depend on
+/// nthreads, bit for bit.
 bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
              OIIO::ROI roi = {}, int nthreads = 0);
 

@@ -1,18 +1,42 @@
-// Reading and writing images through OpenImageIO, with the safety a render farm needs.
+// Reading and writing images through OpenImageIO, with the safety a render farm needs: damaged or hostile files
+// are refused with one line before they can crash, hang or exhaust the machine, and outputs appear whole or not
+// at all.
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include <OpenImageIO/imagebuf.h>
 
 namespace focus {
 
-/// Reads subimage `subimage` of `path` fully into memory as float. False with a one-line *error naming the file.
-bool readImage(const std::string& path, OIIO::ImageBuf& dst, std::string* error, int subimage = 0);
+/// The memory a read may use when the caller sets no limit: half the physical memory, room for a frame's input,
+/// its output and the work between beside the machine's other jobs.
+uint64_t defaultMaxMemory_bytes();
+
+/// Checks, before a pixel is decoded, that subimage `subimage` of `path` is a regular file OIIO can read, flat
+/// or deep, within `maxMemory_bytes` (0 = defaultMaxMemory_bytes()). An OpenEXR file (by name or magic number)
+/// is first parsed with OpenEXR's core library: its headers, and the leader of every chunk of the
+/// full-resolution level against the file's size and the most its codec can expand, so a damaged file fails
+/// here rather than crash, hang or exhaust memory in the decoder; a deep file's samples are counted from its
+/// chunks, so a claim of billions is refused before one is allocated. False with a one-line *error naming the
+/// file; *spec, when given, receives the subimage's spec.
+bool checkImageFile(const std::string& path, int subimage, uint64_t maxMemory_bytes, std::string* error,
+                    OIIO::ImageSpec* spec = nullptr);
+
+/// Reads subimage `subimage` of `path` fully into memory as float (deep files as deep) once checkImageFile()
+/// has passed. False with a one-line *error naming the file.
+bool readImage(const std::string& path, OIIO::ImageBuf& dst, std::string* error, int subimage = 0,
+               uint64_t maxMemory_bytes = 0);
 
 /// Writes `src` to `path` atomically: to a temporary file in the same folder, then renamed over `path`, so a
-/// reader never sees a partial file and a failure leaves nothing behind. `dataFormat` is an OIIO type name
-/// ("half", "float", "uint8", …) or empty for the format's natural choice (half for EXR, uint8 for PNG).
+/// reader never sees a partial file and a failure leaves nothing behind. `path` may be the file `src` was read
+/// from. `dataFormat` is an OIIO type name ("half", "float", "uint8", …) or empty for the format's natural
+/// choice (half for EXR, uint8 for PNG).
 bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, std::string* error,
                           const std::string& dataFormat = "");
+
+/// Deletes the temporary file writeImageAtomically() is writing, if any. Async-signal-safe: for a handler of
+/// SIGTERM and the like, so a killed process leaves no partial file behind either.
+void removeUnfinishedOutput();
 
 }  // namespace focus

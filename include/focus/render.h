@@ -55,6 +55,10 @@ struct ThinLensOptions {
     int height = 0;
     int samplesPerPixel = 64;  ///< rays per pixel, each from its own point of the film pixel and of the lens
     uint32_t seed = 0;         ///< each pixel draws from its own stream
+    /// Add a channel "lensvariance": the variance (unbiased, mean over R, G, B) of the radiance over
+    /// samplesPerPixel more rays, from the pixel's centre through the same lens points — the integrand of the
+    /// aperture integral, what Soler et al. 2009 §4.1 measure to validate a predicted lens variance.
+    bool lensVariance = false;
     RenderStats* stats = nullptr;
 };
 

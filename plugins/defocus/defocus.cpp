@@ -1,16 +1,23 @@
-// --defocus replaces the top image with its refocusing through the session's lens (Potmesil & Chakravarty
-// §3.2): every sample spread with the PSF of its circle of confusion, normalised per pixel (eq. 22).
+// --defocus replaces the top image (flat with depth, or deep) with its refocusing through the session's lens, or
+// the lens its header describes (Potmesil & Chakravarty §3.2): every sample spread with the PSF of its circle
+// of confusion, then the depth slabs composited with `over` (method=layered) or normalised per pixel (eq. 22,
+// method=potmesil).
+#include "focus/camera.h"
 #include "focus/command.h"
 #include "focus/defocus.h"
+#include "focus/non_finite.h"
 
 #include <OpenImageIO/strutil.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
+    {"method", "layered (default: depth slabs composited with over; flat or deep input) or potmesil (eq. 22, flat)"},
     {"psf", "point-spread function: lommel, airy, disc (default), gaussian, blades or image"},
     {"wavelength", "lommel: wavelength, nm (default 550)"},
     {"wavelengths", "lommel: R,G,B wavelengths, nm (e.g. 610,550,465): a bank and a normalisation per colour"},
@@ -20,10 +27,21 @@ const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
     {"aspect", "kernel width / height (anamorphic bokeh; default 1)"},
     {"kernel", "image: the bokeh kernel image file (implies psf=image)"},
     {"supersample", "input samples per output pixel along each axis (default 1); the output is that much smaller"},
-    {"z", "depth channel (default Z, else depth.Z)"},
+    {"z", "depth channel of a flat image (default Z, else depth.Z, else the first *.Z)"},
+    {"depthmode", "how depth is stored: z (planar, default), radial (from the eye), inverse (1/z), normalized"},
+    {"near", "depthmode=normalized: the depth of 0"},
+    {"far", "depthmode=normalized: the depth of 1"},
+    {"units", "unit of the stored depth: mm, cm, m, in, ft (default: the lens's units)"},
+    {"zpremult", "1 = the flat depth channel is premultiplied by alpha (divided by A before use)"},
+    {"coc", "layered: 1 = add a channel coc, the signed CoC diameter (px) of what each pixel shows"},
+    {"matte", "layered: 1 = add a channel focus, the pixel's coverage by surfaces within the depth of field"},
+    {"slab", "layered: slab width in CoC radius near focus, px (default 1; far from it 1/8 of the radius)"},
+    {"infill", "layered: 1 = estimate hidden surfaces from neighbouring pixels (default), 0 = leave them empty"},
     {"interp", "between PSF tables: nearest (default, as the paper) or linear"},
     {"tolerance", "largest L1 difference between neighbouring PSF tables, in (0, 2] (default 0.02)"},
-    {"normalize", "1 = divide by the summed weights (eq. 22, default); 0 = keep the flux"},
+    {"normalize", "potmesil: 1 = divide by the summed weights (eq. 22, default); 0 = keep the flux"},
+    {"nonfinite", "samples with NaN/Inf colour: drop (default; they spread nothing) or clamp (NaN -> 0, Inf -> the "
+                  "channel's largest finite value)"},
 };
 
 /// A number modifier that must satisfy `ok`; `rule` completes "key=value must …" when it does not.
@@ -57,19 +75,28 @@ bool unitInterval(double x) { return x >= 0.0 && x <= 1.0; }
 bool anyAngle(double) { return true; }
 bool l1Distance(double x) { return x > 0.0 && x <= 2.0; }
 
+/// key=NAME into `value` by `parse`; `names` completes "key=NAME is not …" when it parses to nothing.
+template <class T, class Parse>
+bool readChoice(const focus::Modifiers& m, const char* key, Parse parse, const char* names, T& value, std::string& why)
+{
+    if (!m.has(key))
+        return true;
+    const std::optional<T> parsed = parse(m.get(key));
+    if (!parsed) {
+        why = std::string(key) + "=" + m.get(key) + " is not " + names;
+        return false;
+    }
+    value = *parsed;
+    return true;
+}
+
 /// psf= and kernel=: kernel= alone selects psf=image, psf=image needs kernel=.
 bool readKind(const focus::Modifiers& m, focus::PsfParams& psf, std::string& why)
 {
-    if (m.has("psf")) {
-        const auto kind = focus::parsePsfKind(m.get("psf"));
-        if (!kind) {
-            why = "psf=" + m.get("psf") + " is not one of lommel, airy, disc, gaussian, blades, image";
-            return false;
-        }
-        psf.kind = *kind;
-    } else if (m.has("kernel")) {
+    if (!readChoice(m, "psf", focus::parsePsfKind, "one of lommel, airy, disc, gaussian, blades, image", psf.kind, why))
+        return false;
+    if (!m.has("psf") && m.has("kernel"))
         psf.kind = focus::PsfKind::Image;
-    }
     psf.imagePath = m.get("kernel");
     if (psf.kind == focus::PsfKind::Image && psf.imagePath.empty()) {
         why = "psf=image needs kernel=FILE";
@@ -104,6 +131,19 @@ bool readWavelengths(const focus::Modifiers& m, focus::DefocusOptions& options, 
     return true;
 }
 
+bool readFlag(const focus::Modifiers& m, const char* key, bool& value, std::string& why)
+{
+    if (!m.has(key))
+        return true;
+    const std::string v = m.get(key);
+    if (v != "0" && v != "1") {
+        why = std::string(key) + "=" + v + " is not 0 or 1";
+        return false;
+    }
+    value = v == "1";
+    return true;
+}
+
 bool readTableOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
 {
     const std::string interp = m.get("interp", "nearest");
@@ -113,13 +153,31 @@ bool readTableOptions(const focus::Modifiers& m, focus::DefocusOptions& options,
     }
     options.bank.interpolation =
         interp == "linear" ? focus::TableInterpolation::Linear : focus::TableInterpolation::Nearest;
-    const std::string normalize = m.get("normalize", "1");
-    if (normalize != "0" && normalize != "1") {
-        why = "normalize=" + normalize + " is not 0 or 1";
+    return readFlag(m, "normalize", options.normalize, why)
+           && readNumber(m, "tolerance", options.bank.maxNeighbourDifference, l1Distance, "lie in (0, 2]", why);
+}
+
+/// depthmode=, near=, far=, units=, zpremult=.
+bool readDepthInterpretation(const focus::Modifiers& m, focus::DepthInterpretation& depth, std::string& why)
+{
+    focus::LengthUnit units = focus::LengthUnit::Metre;
+    if (!readChoice(m, "depthmode", focus::parseDepthMode, "z, radial, inverse or normalized", depth.mode, why)
+        || !readChoice(m, "units", focus::parseLengthUnit, "one of mm, cm, m, in, ft", units, why)
+        || !m.getNumber("near", depth.near, &why) || !m.getNumber("far", depth.far, &why)
+        || !readFlag(m, "zpremult", depth.premultiplied, why))
         return false;
-    }
-    options.normalize = normalize == "1";
-    return readNumber(m, "tolerance", options.bank.maxNeighbourDifference, l1Distance, "lie in (0, 2]", why);
+    if (m.has("units"))
+        depth.units = units;
+    why = focus::validateDepthInterpretation(depth);
+    return why.empty();
+}
+
+bool readMethodOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
+{
+    return readChoice(m, "method", focus::parseDefocusMethod, "layered or potmesil", options.method, why)
+           && readFlag(m, "coc", options.cocChannel, why) && readFlag(m, "matte", options.focusMatte, why)
+           && readFlag(m, "infill", options.inFill, why)
+           && readNumber(m, "slab", options.slabWidth_px, positive, "be a positive number of px", why);
 }
 
 bool readOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
@@ -132,43 +190,102 @@ bool readOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std:
            && readNumber(m, "rotation", psf.rotation_deg, anyAngle, "be an angle in degrees", why)
            && readNumber(m, "roundness", psf.roundness, unitInterval, "lie in [0, 1]", why)
            && readNumber(m, "aspect", psf.aspect, positive, "be a positive width/height ratio", why)
-           && readInt(m, "supersample", options.supersample, 1, why) && readTableOptions(m, options, why);
+           && readInt(m, "supersample", options.supersample, 1, why) && readTableOptions(m, options, why)
+           && readDepthInterpretation(m, options.depth, why) && readMethodOptions(m, options, why);
 }
 
-std::string describe(const focus::DefocusStats& stats)
+std::string describe(const focus::DefocusOptions& options, const focus::DefocusStats& stats)
 {
-    return OIIO::Strutil::fmt::format(
+    std::string line = OIIO::Strutil::fmt::format(
         "defocus: {} samples ({} skipped), max CoC {:.2f} px, {} table levels (max neighbour L1 {:.4f}, {:.1f} KiB), "
         "bank {:.1f} ms, scatter {:.1f} ms",
         stats.samples, stats.skippedSamples, stats.maxCocDiameter_px, stats.bankLevels, stats.maxNeighbourDifference,
         stats.bankBytes / 1024.0, stats.bankSeconds * 1e3, stats.scatterSeconds * 1e3);
+    if (options.method == focus::DefocusMethod::Layered)
+        line += OIIO::Strutil::fmt::format(
+            "; layered: {} slabs, {} fragments + {} in-filled; samples {:.1f} ms, slabs {:.1f} ms, in-fill {:.1f} ms",
+            stats.slabs, stats.fragments, stats.filledFragments, stats.sampleSeconds * 1e3,
+            stats.fragmentSeconds * 1e3, stats.inFillSeconds * 1e3);
+    return line;
+}
+
+/// The input with its NaN/Inf colour samples dropped or clamped (nonfinite=): `in` itself when it has none.
+/// *count gets how many it had; nullptr after s.fail() for an unknown policy.
+const OIIO::ImageBuf* withFiniteColour(focus::Session& s, const focus::Modifiers& m, const OIIO::ImageBuf& in,
+                                       const std::string& depthChannel, OIIO::ImageBuf& fixed, long long* count)
+{
+    const auto policy = focus::parseNonFinitePolicy(m.get("nonfinite", "drop"));
+    if (!policy) {
+        s.fail("--defocus: nonfinite=" + m.get("nonfinite") + " is not drop or clamp");
+        return nullptr;
+    }
+    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), *policy);
+    return *count > 0 ? &fixed : &in;
+}
+
+/// One line for the samples that could not be spread as they were; empty when every one could. Dropped
+/// samples had their depth made NaN, so defocus() counted them among the skipped too.
+std::string unusableSamples(const focus::Modifiers& m, long long nonFinite, long long skipped)
+{
+    const bool dropped = m.get("nonfinite", "drop") == "drop";
+    const long long badDepth = std::max(0LL, skipped - (dropped ? nonFinite : 0));
+    std::vector<std::string> parts;
+    if (nonFinite > 0)
+        parts.push_back(std::string(dropped ? "dropped " : "clamped ") + std::to_string(nonFinite)
+                        + " samples with NaN or infinite colour");
+    if (badDepth > 0)
+        parts.push_back("skipped " + std::to_string(badDepth) + " samples whose depth is not a positive number");
+    return parts.empty() ? std::string() : "--defocus: " + OIIO::Strutil::join(parts, "; ");
+}
+
+/// The session's lens, or without --lens the one the image's header describes (--camera's rule).
+bool chooseLens(focus::Session& s, const focus::StackImage& top, focus::Lens& lens)
+{
+    lens = s.lens;
+    if (s.lensGiven)
+        return true;
+    std::string why;
+    if (focus::lensFromHeader(top.buf->spec(), lens, &why))
+        return true;
+    return s.fail("--defocus needs a lens: --lens:focal=…:fstop=…:focus=… or --camera with what is missing (" +
+                  top.name + ": " + why + ")");
 }
 
 bool runDefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
-    if (!s.lensGiven)
-        return s.fail("--defocus needs --lens:focal=…:fstop=…:focus=… first");
     focus::StackImage* top = s.top("--defocus");
-    if (!top)
+    focus::Lens lens;
+    if (!top || !chooseLens(s, *top, lens))
         return false;
     focus::DefocusOptions options;
     std::string why;
     if (!readOptions(m, options, why))
         return s.fail("--defocus: " + why);
+    // Non-square pixels: a circle on the film spans fewer pixels across than down.
+    if (!m.has("aspect"))
+        options.psf.aspect = 1.0 / focus::pixelAspectRatio(top->buf->spec());
     focus::DefocusStats stats;
     options.stats = &stats;
     options.progress = s.progress("defocus");
+    OIIO::ImageBuf finiteInput;
+    long long nonFinite = 0;
+    const OIIO::ImageBuf* input = withFiniteColour(s, m, *top->buf, options.depthChannel, finiteInput, &nonFinite);
+    if (!input)
+        return false;
     auto result = std::make_shared<OIIO::ImageBuf>();
-    if (!focus::defocus(*result, *top->buf, s.lens, options, {}, s.nthreads))
-        return s.fail("--defocus: " + result->geterror());
-    s.info(describe(stats));
+    if (!focus::defocus(*result, *input, lens, options, {}, s.nthreads))
+        return s.fail("--defocus " + top->name + ": " + result->geterror());
+    s.info(describe(options, stats));
+    if (const std::string warning = unusableSamples(m, nonFinite, stats.skippedSamples); !warning.empty())
+        s.warn(warning);
     top->buf = std::move(result);
     top->name = "defocus(" + top->name + ")";
     return true;
 }
 
 focus::CommandRegistrar defocusCommand{focus::Command{
-    "--defocus", "", 0, "Refocus the top image (RGBA + depth) through the lens set by --lens", kDefocusModifiers,
+    "--defocus", "", 0, "Refocus the top image (RGBA + depth, or deep) through --lens, or the lens in its header",
+    kDefocusModifiers,
     runDefocus}};
 
 }  // namespace

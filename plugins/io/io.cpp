@@ -8,6 +8,8 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
 
+#include <cstdlib>
+#include <ctime>
 #include <ostream>
 
 namespace {
@@ -48,7 +50,7 @@ bool readInput(Session& s, const Modifiers& m, const Args& args)
     if (!m.getInt("subimage", subimage, &why))
         return s.fail("-i " + path + ": " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();
-    if (!focus::readImage(path, *buf, &why, subimage))
+    if (!focus::readImage(path, *buf, &why, subimage, s.maxMemory_bytes))
         return s.fail(why);
     const focus::ColorConfig* config = s.colorConfig();
     if (!config)
@@ -81,6 +83,20 @@ bool selectDisplayChannels(Session& s, OIIO::ImageBuf& buf, const std::string& p
     return true;
 }
 
+/// The OpenEXR writer dates a file that carries no DateTime with the clock, so two runs of one job would differ
+/// in that header alone; with SOURCE_DATE_EPOCH set (the reproducible-builds convention) they do not.
+void dateReproducibly(OIIO::ImageSpec& spec)
+{
+    const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+    if (!epoch || spec.find_attribute("DateTime"))
+        return;
+    const std::time_t seconds = std::time_t(std::strtoll(epoch, nullptr, 10));
+    std::tm utc{};
+    char text[32];
+    if (gmtime_r(&seconds, &utc) && std::strftime(text, sizeof(text), "%Y:%m:%d %H:%M:%S", &utc))
+        spec.attribute("DateTime", text);
+}
+
 bool writeOutput(Session& s, const Modifiers& m, const Args& args)
 {
     const std::string& path = args.at(0);
@@ -88,6 +104,7 @@ bool writeOutput(Session& s, const Modifiers& m, const Args& args)
     if (!top)
         return false;
     OIIO::ImageBuf out = *top->buf;
+    dateReproducibly(out.specmod());
     std::string to = m.get("colorspace", s.outputColorSpace);
     s.outputColorSpace.clear();
     if (!holdsSceneLinear(path) && !selectDisplayChannels(s, out, path))

@@ -15,6 +15,7 @@ int recurrenceStartOrder(double x) { return int(std::ceil(x + 20.0 * std::cbrt(x
 constexpr double kRescaleAbove = 1e200;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kSqrtHalf = 0.70710678118654752440;  // cos(3π/4) = −sin(3π/4)
 constexpr double kNegligibleHankelTerm = 1e-17;
 
 /// Hankel's terms a_k(1, x) = a_(k−1) · factor[k] / x with factor[k] = (4 − (2k − 1)²) / (8k) (A&S 9.2.9–9.2.10);
@@ -79,9 +80,10 @@ HankelForm besselJ1Hankel(double x)
 double besselJ1(double x)
 {
     if (x >= kHankelFrom) {
+        // cos χ and sin χ from those of x, which is exact, where x − 3π/4 would round to ulp(x).
         const HankelForm hankel = besselJ1Hankel(x);
-        const double chi = x - 0.75 * kPi;
-        return hankel.amplitude * (hankel.p * std::cos(chi) - hankel.q * std::sin(chi));
+        const double sine = std::sin(x), cosine = std::cos(x);
+        return hankel.amplitude * kSqrtHalf * (hankel.p * (sine - cosine) + hankel.q * (sine + cosine));
     }
     thread_local std::vector<double> j;  // keeps its capacity: no allocation per call
     besselJAllOrders(x, j);

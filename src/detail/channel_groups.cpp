@@ -43,6 +43,25 @@ std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& sp
     return groups;
 }
 
+std::vector<int> alphaChannels(const OIIO::ImageSpec& spec, int count, int mainAlpha)
+{
+    std::vector<int> alphaOf(size_t(count), mainAlpha);
+    for (int c = 0; c < count; ++c) {
+        const std::string& name = spec.channel_name(c);
+        const size_t dot = name.rfind('.');
+        const std::string prefix = dot == std::string::npos ? "" : name.substr(0, dot + 1);
+        const std::string last = name.substr(prefix.size());
+        if (last == "A" || last == "AR" || last == "AG" || last == "AB") {
+            alphaOf[size_t(c)] = c;
+            continue;
+        }
+        const int own = spec.channelindex(prefix + "A" + last);
+        if (own >= 0 && own < count)
+            alphaOf[size_t(c)] = own;
+    }
+    return alphaOf;
+}
+
 std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel)
 {
     std::vector<int> carried;

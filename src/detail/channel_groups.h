@@ -20,6 +20,11 @@ std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& sp
                                                        const std::vector<double>& channelWavelengths_nm,
                                                        double defaultWavelength_nm);
 
+/// Per channel of the first `count` channels of `spec`, the alpha channel that attenuates it when samples
+/// composite: itself for an alpha (A, AR, AG, AB, also as layer.A…), layer.AX for layer.X when there is one (AR
+/// for R), else `mainAlpha` — OpenEXR's rule for deep channels, as OIIO's DeepData applies it.
+std::vector<int> alphaChannels(const OIIO::ImageSpec& spec, int count, int mainAlpha);
+
 /// Indices of the channels carried through unchanged: the depth channel and the isDataChannel ones.
 std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel);
 

@@ -7,8 +7,9 @@
 namespace focus::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kPoints = 20;
+/// e^(−3πi/4): χ = s − 3π/4 turned by a constant, as s − 3π/4 itself would round to ulp(s).
+constexpr std::complex<double> kThreeQuarterTurnBack(-0.70710678118654752440, -0.70710678118654752440);
 
 /// Spectral integration on the rule's nodes: ∫₋₁^(x_i) p = Σ_j matrix[i][j] p(x_j) for every polynomial p of
 /// degree < kPoints, i.e. matrix[i][j] = ∫₋₁^(x_i) ℓ_j with ℓ_j the Lagrange basis of the nodes, integrated by
@@ -64,9 +65,9 @@ const GaussLegendre& LommelMarch::rule() { return indefiniteIntegral().rule; }
 
 void LommelMarch::integrand(double start)
 {
-    // s = start + δ: s²/2u = start²/2u + δ·start/u + δ²/2u, and χ = s − 3π/4 = (start − 3π/4) + δ.
+    // s = start + δ: s²/2u = start²/2u + δ·start/u + δ²/2u, and e^(iχ) = e^(i·start) e^(−3πi/4) e^(iδ).
     const std::complex<double> chirpOfStart = std::polar(1.0, -0.5 * start * start / u_);
-    const std::complex<double> phaseOfStart = std::polar(1.0, start - 0.75 * kPi);
+    const std::complex<double> phaseOfStart = std::polar(1.0, start) * kThreeQuarterTurnBack;
     const GaussLegendre& nodes = rule();
     for (size_t j = 0; j < size_t(kPoints); ++j) {
         const double s = start + 0.5 * panelWidth_v_ * (1.0 + nodes.node[j]);

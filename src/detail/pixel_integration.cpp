@@ -6,28 +6,20 @@
 namespace focus::detail {
 namespace {
 
-/// Area of the disc of radius r about the origin inside [0, a] × [0, b], for a, b ≥ 0.
-double quarterDiscArea(double r, double a, double b)
-{
-    a = std::min(a, r);
-    b = std::min(b, r);
-    if (a <= 0.0 || b <= 0.0)
-        return 0.0;
-    if (a * a + b * b <= r * r)
-        return a * b;
-    // Height b up to x = xc where the circle crosses y = b, then under the circle: ∫ √(r² − x²) dx.
-    const double xc = std::sqrt(r * r - b * b);
-    const auto underCircle = [r](double x) {
-        return 0.5 * (x * std::sqrt(std::max(0.0, r * r - x * x)) + r * r * std::asin(std::min(1.0, x / r)));
-    };
-    return b * xc + underCircle(a) - underCircle(xc);
-}
-
-/// Area of the disc inside [a0, a1] × [b0, b1] within the first quadrant, by inclusion–exclusion.
+/// Area of the disc of radius r about the origin inside [a0, a1] × [b0, b1], for 0 ≤ a0 ≤ a1 and 0 ≤ b0 ≤ b1.
+/// Over x the circle's height h(x) = √(r² − x²) falls: the strip is full (b1 − b0) while h ≥ b1, up to
+/// x = √(r² − b1²), then holds h − b0 up to x = √(r² − b0²). Two arcsines, where inclusion–exclusion of
+/// quarter discs takes up to eight.
 double quadrantPieceArea(double r, double a0, double a1, double b0, double b1)
 {
-    return quarterDiscArea(r, a1, b1) - quarterDiscArea(r, a0, b1) - quarterDiscArea(r, a1, b0)
-           + quarterDiscArea(r, a0, b0);
+    if (r <= b0)
+        return 0.0;
+    const double full = std::clamp(std::sqrt(std::max(0.0, r * r - b1 * b1)), a0, a1);
+    const double partial = std::clamp(std::sqrt(r * r - b0 * b0), a0, a1);
+    const auto underCircle = [r](double x) {  // ∫₀ˣ √(r² − t²) dt
+        return 0.5 * (x * std::sqrt(std::max(0.0, r * r - x * x)) + r * r * std::asin(std::min(1.0, x / r)));
+    };
+    return (b1 - b0) * (full - a0) + underCircle(partial) - underCircle(full) - b0 * (partial - full);
 }
 
 }  // namespace

@@ -24,12 +24,29 @@ void RadialPsf::integrateOverPixels(double cocRadius_px, double offsetX_px, doub
         makePointTable(table);
         return;
     }
-    const RadialProfile shells = profile(cocRadius_px);
+    const std::shared_ptr<const RadialProfile> shells = cachedProfile(cocRadius_px);
     // Eq. 23 over the x-stretched kernel: each pixel seen in the kernel's unstretched frame, times aspect.
     const auto pixelWeight = [&](const Rect& pixel) {
-        return aspect_ * integrateProfileOverRect(shells, unstretched(pixel, aspect_));
+        return aspect_ * integrateProfileOverRect(*shells, unstretched(pixel, aspect_));
     };
     fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px, true, pixelWeight, table);
+}
+
+std::shared_ptr<const RadialProfile> RadialPsf::cachedProfile(double cocRadius_px) const
+{
+    {
+        const std::lock_guard<std::mutex> lock(cacheMutex_);
+        for (const auto& [radius, shells] : cache_)
+            if (radius == cocRadius_px)
+                return shells;
+    }
+    // Integrated outside the lock, so threads working on other radii do not wait for it.
+    auto shells = std::make_shared<const RadialProfile>(profile(cocRadius_px));
+    const std::lock_guard<std::mutex> lock(cacheMutex_);
+    if (cache_.size() == kCachedProfiles)
+        cache_.erase(cache_.begin());
+    cache_.emplace_back(cocRadius_px, shells);
+    return shells;
 }
 
 }  // namespace focus::detail

@@ -1,6 +1,11 @@
 // The common frame of the radially symmetric PSF kinds (lommel, airy, disc, gaussian): an x-stretch for
 // anamorphic bokeh and the shell-by-shell pixel integration of eq. 23.
 #pragma once
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
 #include "detail/pixel_integration.h"
 #include "focus/psf.h"
 
@@ -28,7 +33,15 @@ protected:
     virtual bool isPoint(double cocRadius_px) const { return cocRadius_px < kPointCocRadius_px; }
 
 private:
+    /// profile(cocRadius_px), kept for the last kCachedProfiles radii: the bank integrates the sub-pixel phases
+    /// of one radius one after another, and the profile does not depend on the phase.
+    std::shared_ptr<const RadialProfile> cachedProfile(double cocRadius_px) const;
+
+    static constexpr size_t kCachedProfiles = 32;
+
     double aspect_;
+    mutable std::mutex cacheMutex_;
+    mutable std::vector<std::pair<double, std::shared_ptr<const RadialProfile>>> cache_;  ///< oldest first
 };
 
 }  // namespace focus::detail

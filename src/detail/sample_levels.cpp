@@ -59,9 +59,6 @@ CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nt
     return range;
 }
 
-namespace {
-
-/// Largest radius of the tables at levels 0 … highestLevel, over every phase.
 int largestTableRadius(const PsfBank& bank, int highestLevel)
 {
     int radius = 0;
@@ -72,8 +69,6 @@ int largestTableRadius(const PsfBank& bank, int highestLevel)
                 radius = std::max(radius, bank.table(level, px, py).radius);
     return radius;
 }
-
-}  // namespace
 
 void assignLevels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups, int nthreads)
 {

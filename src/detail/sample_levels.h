@@ -28,6 +28,9 @@ struct CocRange {
 /// The range of CoC radii in the field: the span the bank's ladder must cover (Fig. 10).
 CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nthreads);
 
+/// Largest radius of the tables at levels 0 … highestLevel of `bank`, over every phase: how far a sample reaches.
+int largestTableRadius(const PsfBank& bank, int highestLevel);
+
 /// field.levels, inFront and maxTableRadius from each sample's CoC radius.
 void assignLevels(SampleField& field, const DepthToCoc& coc, const std::vector<ChannelGroup>& groups, int nthreads);
 

@@ -8,55 +8,26 @@
 
 namespace focus::detail {
 
+Band::Band(const OIIO::ROI& region, int band, int planes, std::vector<float>& storage)
+    : x0(region.xbegin), x1(region.xend), y0(region.ybegin + band * kBandRows),
+      y1(std::min(region.yend, y0 + kBandRows)), planeStride_(size_t(y1 - y0) * size_t(x1 - x0))
+{
+    storage.assign(planeStride_ * size_t(planes), 0.0f);
+    data_ = storage.data();
+}
+
+GroupLayout::GroupLayout(const std::vector<ChannelGroup>& groups, bool withDenominator_)
+    : withDenominator(withDenominator_)
+{
+    for (const ChannelGroup& g : groups) {
+        firstPlane.push_back(planes);
+        planes += int(g.channels.size()) + (withDenominator ? 1 : 0);
+        rotatesInFront.push_back(!g.bank->psf().hasPointSymmetry());
+        widestGroup = std::max(widestGroup, g.channels.size());
+    }
+}
+
 namespace {
-
-/// Output rows per band: a band's accumulators (rows × width × planes floats) stay in cache.
-constexpr int kBandRows = 16;
-
-/// Accumulators of one band of output rows: per group, one plane of eq. 22 numerators per channel and, when
-/// normalising, one plane for the common denominator Σh. The storage is the calling thread's, reused from band
-/// to band so that the scatter does not fault in fresh pages for every band.
-class Band {
-public:
-    Band(const OIIO::ROI& region, int band, int planes)
-        : x0(region.xbegin), x1(region.xend), y0(region.ybegin + band * kBandRows),
-          y1(std::min(region.yend, y0 + kBandRows)), planeStride_(size_t(y1 - y0) * size_t(x1 - x0))
-    {
-        thread_local std::vector<float> storage;
-        storage.assign(planeStride_ * size_t(planes), 0.0f);
-        data_ = storage.data();
-    }
-
-    float* at(int plane, int x, int y) const
-    {
-        return data_ + size_t(plane) * planeStride_ + size_t(y - y0) * size_t(x1 - x0) + size_t(x - x0);
-    }
-    size_t planeStride() const { return planeStride_; }
-
-    const int x0, x1, y0, y1;
-
-private:
-    size_t planeStride_;
-    float* data_ = nullptr;
-};
-
-/// What every band needs about the groups: where their planes start and how their kernels behave.
-struct GroupLayout {
-    std::vector<int> firstPlane;
-    std::vector<uint8_t> rotatesInFront;  ///< the kernel lacks point symmetry
-    int planes = 0;
-    size_t widestGroup = 0;
-
-    GroupLayout(const std::vector<ChannelGroup>& groups, bool normalize)
-    {
-        for (const ChannelGroup& g : groups) {
-            firstPlane.push_back(planes);
-            planes += int(g.channels.size()) + (normalize ? 1 : 0);
-            rotatesInFront.push_back(!g.bank->psf().hasPointSymmetry());
-            widestGroup = std::max(widestGroup, g.channels.size());
-        }
-    }
-};
 
 /// The table a sample at input (x, y) spreads with at `level`: its sub-pixel phase's, or, rotated (in front of
 /// focus, kernel without point symmetry), the mirrored phase's, which spreadTable reads reversed:
@@ -100,15 +71,14 @@ void spreadTable(const PsfTable& t, bool reversed, int jx, int jy, const float* 
     }
 }
 
-/// One sample's terms of eq. 22 in one group: h · f for each channel and h for the denominator, with h the
-/// table(s) of its level (weighted 1 − u and u when interpolating linearly).
-void spreadSample(const ScatterJob& job, const GroupLayout& layout, size_t g, const SampleLevel& at, int ix, int iy,
-                  bool inFront, const float* values, std::vector<float>& scales, Band& band)
+}  // namespace
+
+void spreadSample(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, const SampleLevel& at,
+                  int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band)
 {
-    const ChannelGroup& group = (*job.groups)[g];
-    const int s = job.field->supersample;
+    const ChannelGroup& group = groups[g];
     const bool rotated = inFront && layout.rotatesInFront[g];
-    const int planes = int(group.channels.size()) + (job.normalize ? 1 : 0);
+    const int planes = int(group.channels.size()) + (layout.withDenominator ? 1 : 0);
     const float weights[2] = {1.0f - at.upperWeight, at.upperWeight};
     for (int e = 0; e < 2; ++e) {
         if (weights[e] == 0.0f)
@@ -117,9 +87,11 @@ void spreadSample(const ScatterJob& job, const GroupLayout& layout, size_t g, co
             scales[c] = weights[e] * values[group.channels[c]];
         scales[group.channels.size()] = weights[e];  // the denominator's h
         const PsfTable& t = sampleTable(*group.bank, at.level + e, ix, iy, rotated);
-        spreadTable(t, rotated, floorDiv(ix, s), floorDiv(iy, s), scales.data(), planes, layout.firstPlane[g], band);
+        spreadTable(t, rotated, floorDiv(ix, s), floorDiv(iy, s), scales, planes, layout.firstPlane[g], band);
     }
 }
+
+namespace {
 
 /// Eq. 22's numerators and denominators of every sample that reaches the band. Samples are visited in the
 /// input's scan order, so each pixel sums its terms in the same order however the output is banded: the
@@ -144,7 +116,8 @@ void accumulateBand(const ScatterJob& job, const GroupLayout& layout, Band& band
                 continue;
             const float* values = f.values + sample * size_t(f.channels);
             for (size_t g = 0; g < groupCount; ++g)
-                spreadSample(job, layout, g, levels[g], ix, iy, f.inFront[sample], values, scales, band);
+                spreadSample(*job.groups, layout, g, levels[g], ix, iy, s, f.inFront[sample], values, scales.data(),
+                             band);
         }
 }
 
@@ -172,24 +145,33 @@ void resolveBand(const ScatterJob& job, const GroupLayout& layout, const Band& b
 
 }  // namespace
 
-void scatter(const ScatterJob& job)
+void forEachBand(const OIIO::ROI& region, int nthreads, const std::function<void(float)>& progress,
+                 const std::function<void(int)>& band)
 {
-    const GroupLayout layout(*job.groups, job.normalize);
-    const int bands = (job.region.height() + kBandRows - 1) / kBandRows;
+    const int bands = bandCount(region);
     std::atomic<int> done{0};
     const std::thread::id caller = std::this_thread::get_id();
     OIIO::parallel_for_chunked(0, bands, 1,
                                [&](int64_t begin, int64_t end) {
                                    for (int64_t b = begin; b < end; ++b) {
-                                       Band band(job.region, int(b), layout.planes);
-                                       accumulateBand(job, layout, band);
-                                       resolveBand(job, layout, band);
+                                       band(int(b));
                                        const int finished = ++done;
-                                       if (job.progress && std::this_thread::get_id() == caller)
-                                           job.progress(float(finished) / float(bands));
+                                       if (progress && std::this_thread::get_id() == caller)
+                                           progress(float(finished) / float(bands));
                                    }
                                },
-                               OIIO::paropt(job.nthreads));
+                               OIIO::paropt(nthreads));
+}
+
+void scatter(const ScatterJob& job)
+{
+    const GroupLayout layout(*job.groups, job.normalize);
+    forEachBand(job.region, job.nthreads, job.progress, [&](int b) {
+        thread_local std::vector<float> storage;
+        Band band(job.region, b, layout.planes, storage);
+        accumulateBand(job, layout, band);
+        resolveBand(job, layout, band);
+    });
 }
 
 }  // namespace focus::detail

@@ -58,6 +58,52 @@ struct OutputPixels {
 /// floor(a / b) for b > 0: the output pixel of an input sample, also left of the origin.
 inline int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
+/// Output rows per band: a band's accumulators (rows × width × planes floats) stay in cache.
+constexpr int kBandRows = 16;
+
+inline int bandCount(const OIIO::ROI& region) { return (region.height() + kBandRows - 1) / kBandRows; }
+
+/// Runs band(b) for every band of the region on nthreads threads (OIIO paropt), reporting the fraction of bands
+/// done to `progress` (may be empty) from the calling thread only.
+void forEachBand(const OIIO::ROI& region, int nthreads, const std::function<void(float)>& progress,
+                 const std::function<void(int)>& band);
+
+/// Accumulator planes over one band of output rows, zeroed on construction. The floats live in `storage`, which
+/// the caller keeps from band to band so that the scatter does not fault in fresh pages for every band.
+class Band {
+public:
+    Band(const OIIO::ROI& region, int band, int planes, std::vector<float>& storage);
+
+    float* at(int plane, int x, int y) const
+    {
+        return data_ + size_t(plane) * planeStride_ + size_t(y - y0) * size_t(x1 - x0) + size_t(x - x0);
+    }
+    size_t planeStride() const { return planeStride_; }
+
+    const int x0, x1, y0, y1;
+
+private:
+    size_t planeStride_;
+    float* data_ = nullptr;
+};
+
+/// Where each group's planes start in a band: one plane per channel and, with a denominator, one for Σh.
+struct GroupLayout {
+    std::vector<int> firstPlane;
+    std::vector<uint8_t> rotatesInFront;  ///< the kernel lacks point symmetry
+    int planes = 0;
+    size_t widestGroup = 0;
+    bool withDenominator = true;
+
+    GroupLayout(const std::vector<ChannelGroup>& groups, bool withDenominator);
+};
+
+/// One sample's terms of eq. 22 in group g: table · value into the group's channel planes and, with a
+/// denominator, the table itself into its Σh plane. (ix, iy) is the sample's input position, s input samples
+/// per output pixel; values[group.channels[c]] is channel c's value; `scales` holds widestGroup + 1 floats.
+void spreadSample(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, const SampleLevel& at,
+                  int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band);
+
 struct ScatterJob {
     const SampleField* field = nullptr;
     const std::vector<ChannelGroup>* groups = nullptr;

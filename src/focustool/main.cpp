@@ -1,14 +1,20 @@
 // focustool: an oiiotool-style image stack whose commands come from plugins/ (linked in, registered at
 // start-up) and from modules on FOCUS_PLUGIN_PATH. It only parses and chains; the library does the work.
+// Exit status: 0 done, 1 a command failed (bad input, bad value), 2 the command line does not parse. Every
+// failure is one line on stderr naming the file and the problem; a signal is never the way out of a bad file.
 #include "focus/command.h"
+#include "focus/image_io.h"
 
 #include <OpenImageIO/argparse.h>
 #include <OpenImageIO/strutil.h>
 #include <OpenImageIO/sysutil.h>
 
+#include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <new>
 
 namespace {
 
@@ -60,10 +66,46 @@ void invoke(const focus::Command& c, OIIO::cspan<const char*> argv, focus::Sessi
         ap.abort();
 }
 
+/// "8G", "512M", "64K" (binary units) or plain bytes; false when `text` is not a size of at least a byte.
+bool parseMemorySize(const std::string& text, uint64_t& bytes)
+{
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    const std::string unit = OIIO::Strutil::lower(end);
+    const std::string units = "bkmgt";  // powers of 1024
+    const size_t power = unit.empty() ? 0 : unit.size() == 1 ? units.find(unit[0]) : std::string::npos;
+    if (end == text.c_str() || power == std::string::npos)
+        return false;
+    const double total = value * std::pow(1024.0, double(power));
+    if (!(total >= 1.0 && total < 0x1p63))
+        return false;
+    bytes = uint64_t(total);
+    return true;
+}
+
+/// A farm's scheduler stops a job with SIGTERM (or SIGINT, SIGHUP): remove the output being written, then end
+/// by the same signal so the caller still sees why.
+void removeOutputAndStop(int signal)
+{
+    focus::removeUnfinishedOutput();
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
+void installSignalHandlers()
+{
+    for (int signal : {SIGINT, SIGTERM, SIGHUP})
+        std::signal(signal, removeOutputAndStop);
+    // A file-size limit (ulimit -f, a quota) must make the write fail, which then removes its temporary file,
+    // rather than kill the process halfway through it.
+    std::signal(SIGXFSZ, SIG_IGN);
+}
+
 }  // namespace
 
 int main(int argc, const char** argv)
 {
+    installSignalHandlers();
     focus::Session session(std::cout, std::cerr);
     auto& registry = focus::CommandRegistry::global();
     if (const char* path = std::getenv("FOCUS_PLUGIN_PATH"))
@@ -86,6 +128,15 @@ int main(int argc, const char** argv)
     ap.arg("--threads %d:N").help("Threads to use (0 = all cores)").action([&](OIIO::cspan<const char*> a) {
         session.nthreads = OIIO::Strutil::stoi(a[1]);
     });
+    ap.arg("--maxmem %s:SIZE")
+        .help("Refuse inputs whose reading needs more memory than SIZE (e.g. 8G, 512M; default: half the "
+              "physical memory)")
+        .action([&](OIIO::cspan<const char*> a) {
+            if (!parseMemorySize(a[1], session.maxMemory_bytes)) {
+                session.fail(std::string("--maxmem ") + a[1] + " is not a size such as 8G, 512M or 1000000");
+                ap.abort();
+            }
+        });
     for (const focus::Command& c : registry.commands())
         ap.arg(argParseFormat(c).c_str())
             .help(helpWithModifiers(c))
@@ -98,6 +149,8 @@ int main(int argc, const char** argv)
     int parsed = 0;
     try {
         parsed = ap.parse_args(argc, argv);
+    } catch (const std::bad_alloc&) {
+        session.fail("out of memory (--maxmem refuses inputs too large to read before reading them)");
     } catch (const std::exception& e) {
         session.fail(std::string("internal error: ") + e.what());
     }

@@ -1,0 +1,29 @@
+// --deepmerge replaces the two top images, deep passes of one shot, with their merge (as oiiotool's: every
+// pixel's samples interleaved by depth, split and merged where they overlap, and culled behind opaque ones).
+#include "focus/command.h"
+
+#include <OpenImageIO/imagebufalgo.h>
+
+namespace {
+
+bool runDeepMerge(focus::Session& s, const focus::Modifiers&, const std::vector<std::string>&)
+{
+    if (!s.top("--deepmerge", 2))
+        return false;
+    const focus::StackImage b = s.stack.back();
+    const focus::StackImage& a = s.stack[s.stack.size() - 2];
+    if (!a.buf->deep() || !b.buf->deep())
+        return s.fail("--deepmerge: " + (a.buf->deep() ? b.name : a.name) + " is not a deep image");
+    auto merged = std::make_shared<OIIO::ImageBuf>();
+    if (!OIIO::ImageBufAlgo::deep_merge(*merged, *a.buf, *b.buf, true, {}, s.nthreads))
+        return s.fail("--deepmerge: " + merged->geterror());
+    const std::string name = "deepmerge(" + a.name + ", " + b.name + ")";
+    s.stack.pop_back();
+    s.stack.back() = {merged, name};
+    return true;
+}
+
+focus::CommandRegistrar deepMergeCommand{focus::Command{
+    "--deepmerge", "", 0, "Merge the two top deep images into one (as oiiotool --deepmerge)", {}, runDeepMerge}};
+
+}  // namespace

@@ -1,0 +1,203 @@
+#include "detail/edge_split.h"
+
+#include <OpenImageIO/deepdata.h>
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+#include "detail/channel_groups.h"
+#include "detail/fragments.h"
+
+namespace focus::detail {
+
+namespace {
+
+/// Slabs apart that make a depth step, not a slope.
+constexpr int kStepSlabs = 2;
+/// Coverages closer than this to 0 or 1 are left unsplit: the pixel is one side.
+constexpr float kLeastShare = 0.02f;
+
+struct Neighbour {
+    const float* values;
+    int slab;
+};
+
+/// The mean values and depth of a set of neighbours.
+struct Side {
+    std::vector<float> mean;
+    float depth = 0.0f;
+    int count = 0;
+};
+
+class EdgeSplitter {
+public:
+    EdgeSplitter(const OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel)
+        : deep_(*samples.deepdata()), roi_(samples.roi()), channels_(deep_.channels()), z_(deep_.Z_channel()),
+          alpha_(alphaChannel), alphaOf_(alphaChannels(samples.spec(), channels_ - 2, alphaChannel)),
+          samples_(samples), coc_(coc), slabs_(slabs)
+    {
+    }
+
+    /// The split samples of pixel (x, y) appended to `out` (channels per sample); their count.
+    int split(int x, int y, std::vector<float>& out) const;
+
+private:
+    /// The pixel's sample when it holds exactly one, opaque; {nullptr} otherwise.
+    Neighbour opaqueSample(int x, int y) const;
+    void accumulate(Side& side, const Neighbour& n) const;
+    void finish(Side& side) const;
+    /// w of c = w·f + (1 − w)·b, held where the side keeping the residual would turn negative; 1 when f ≈ b.
+    float nearShare(const float* c, const std::vector<float>& f, const std::vector<float>& b) const;
+    /// The partial near sample and the opaque far one of a pixel c split at share w.
+    void writeSplit(const float* c, const Side& same, const Side& farther, float w, float* nearSample,
+                    float* farSample) const;
+    bool isAlpha(int c) const { return alphaOf_[size_t(c)] == c; }
+
+    const OIIO::DeepData& deep_;
+    OIIO::ROI roi_;
+    int channels_, z_, alpha_;
+    std::vector<int> alphaOf_;
+    const OIIO::ImageBuf& samples_;
+    const DepthCoc& coc_;
+    const SlabScale& slabs_;
+};
+
+Neighbour EdgeSplitter::opaqueSample(int x, int y) const
+{
+    if (!roi_.contains(x, y))
+        return {nullptr, 0};
+    const int64_t p = samples_.pixelindex(x, y, 0);
+    if (deep_.samples(p) != 1 || deep_.deep_value(p, alpha_, 0) < kOpaqueAlpha)
+        return {nullptr, 0};
+    const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
+    return {v, slabs_.slab(coc_.radius_px(v[z_]))};
+}
+
+void EdgeSplitter::accumulate(Side& side, const Neighbour& n) const
+{
+    side.mean.resize(size_t(channels_), 0.0f);
+    for (int c = 0; c < channels_; ++c)
+        side.mean[size_t(c)] += n.values[c];
+    side.depth += n.values[z_];
+    ++side.count;
+}
+
+void EdgeSplitter::finish(Side& side) const
+{
+    for (float& v : side.mean)
+        v /= float(side.count);
+    side.depth /= float(side.count);
+}
+
+float EdgeSplitter::nearShare(const float* c, const std::vector<float>& f, const std::vector<float>& b) const
+{
+    double dot = 0.0, norm = 0.0;
+    for (int k = 0; k < channels_ - 2; ++k)
+        if (!isAlpha(k)) {
+            dot += double(c[k] - b[size_t(k)]) * (f[size_t(k)] - b[size_t(k)]);
+            norm += double(f[size_t(k)] - b[size_t(k)]) * (f[size_t(k)] - b[size_t(k)]);
+        }
+    if (!(norm > 1e-8))
+        return 1.0f;  // the two sides look alike: nothing to split
+    float w = float(std::clamp(dot / norm, 0.0, 1.0));
+    // The larger share keeps the residual; w is held where the residual would turn negative.
+    const bool nearResidual = w >= 0.5f;
+    for (int k = 0; k < channels_ - 2; ++k)
+        if (!isAlpha(k)) {
+            if (nearResidual && b[size_t(k)] > 0.0f)
+                w = std::max(w, 1.0f - c[k] / b[size_t(k)]);
+            else if (!nearResidual && f[size_t(k)] > 0.0f)
+                w = std::min(w, c[k] / f[size_t(k)]);
+        }
+    return w;
+}
+
+void EdgeSplitter::writeSplit(const float* c, const Side& same, const Side& farther, float w, float* nearSample,
+                              float* farSample) const
+{
+    const std::vector<float>&f = same.mean, &b = farther.mean;
+    for (int k = 0; k < channels_ - 2; ++k) {
+        if (isAlpha(k)) {
+            nearSample[k] = w, farSample[k] = 1.0f;
+        } else if (w >= 0.5f) {
+            nearSample[k] = c[k] - (1.0f - w) * b[size_t(k)], farSample[k] = b[size_t(k)];
+        } else {
+            nearSample[k] = w * f[size_t(k)], farSample[k] = (c[k] - nearSample[k]) / (1.0f - w);
+        }
+    }
+    nearSample[z_] = nearSample[z_ + 1] = c[z_];
+    farSample[z_] = farSample[z_ + 1] = farther.depth;
+}
+
+int EdgeSplitter::split(int x, int y, std::vector<float>& out) const
+{
+    const Neighbour centre = opaqueSample(x, y);
+    const int64_t p = samples_.pixelindex(x, y, 0);
+    auto keep = [&]() {
+        const int n = deep_.samples(p);
+        if (n > 0) {
+            const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
+            out.insert(out.end(), v, v + size_t(n) * size_t(channels_));
+        }
+        return n;
+    };
+    if (!centre.values)
+        return keep();
+    Side same, farther;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0};
+            if (n.values && n.slab > centre.slab - kStepSlabs)
+                accumulate(n.slab >= centre.slab + kStepSlabs ? farther : same, n);
+        }
+    // Renderers give an edge pixel the nearest depth (a min filter, as ours) or the centre ray's: a pixel with
+    // the far depth is taken as far, so only a pixel nearer than some neighbours is taken as mixed.
+    if (!farther.count || !same.count)
+        return keep();
+    finish(farther), finish(same);
+    const float w = nearShare(centre.values, same.mean, farther.mean);
+    if (w < kLeastShare || w > 1.0f - kLeastShare)
+        return keep();
+    const size_t first = out.size();
+    out.resize(first + 2 * size_t(channels_));
+    writeSplit(centre.values, same, farther, w, &out[first], &out[first + size_t(channels_)]);
+    return 2;
+}
+
+}  // namespace
+
+long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel,
+                          int nthreads)
+{
+    const OIIO::ROI roi = samples.roi();
+    const int channels = samples.nchannels();
+    const EdgeSplitter splitter(samples, coc, slabs, alphaChannel);
+    std::vector<std::vector<float>> rows(size_t(roi.height()));
+    std::vector<unsigned> counts(roi.npixels());
+    OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
+        const size_t r = size_t(y - roi.ybegin);
+        for (int x = roi.xbegin; x < roi.xend; ++x)
+            counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] = unsigned(splitter.split(x, int(y), rows[r]));
+    }, OIIO::paropt(nthreads));
+    const long long split = std::count(counts.begin(), counts.end(), 2u);
+    OIIO::ImageBuf out(samples.spec());
+    OIIO::DeepData& deep = *out.deepdata();
+    deep.set_all_samples(counts);
+    deep.data_ptr(0, 0, 0);  // allocates, once, before the threads write into it
+    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t r) {
+        size_t offset = 0;
+        for (int i = 0; i < roi.width(); ++i) {
+            const int64_t pixel = r * roi.width() + i;
+            const size_t floats = size_t(counts[size_t(pixel)]) * size_t(channels);
+            if (floats)
+                std::memcpy(deep.data_ptr(pixel, 0, 0), &rows[size_t(r)][offset], floats * sizeof(float));
+            offset += floats;
+        }
+    }, OIIO::paropt(nthreads));
+    samples = std::move(out);
+    return split;
+}
+
+}  // namespace focus::detail

@@ -1,0 +1,101 @@
+// The layered defocus's input: every deep sample as a fragment of its depth slab. Within a pixel and a slab the
+// samples composite front to back, so a fragment's values are the sample's premultiplied values times the
+// transmittance of the slab's samples in front of it (per alpha channel); across slabs the compositing waits
+// until after the spread (`over`, after Porter & Duff). The pixels also record where their samples say nothing:
+// behind an opaque sample, up to the next sample's slab (or to the end) — what in-filling may estimate.
+#pragma once
+#include <OpenImageIO/imagebuf.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "detail/scatter.h"
+#include "detail/slabs.h"
+
+namespace focus::detail {
+
+/// A sample's own alpha at or above this hides everything behind it: opaque up to float rounding.
+constexpr float kOpaqueAlpha = 1.0f - 1e-5f;
+
+/// One slab's fragments, row by row over the field's window, in increasing x within a row.
+struct SlabFragments {
+    int slab = 0;
+    std::vector<uint32_t> rowStart;   ///< window rows + 1 offsets into the arrays below
+    std::vector<int32_t> x;
+    std::vector<float> radius_px;     ///< signed CoC radius, output pixels
+    std::vector<float> values;        ///< FragmentField::channels per fragment
+    std::vector<uint8_t> filled;      ///< 1 for an in-filled estimate, 0 for a sample
+    std::vector<SampleLevel> levels;  ///< per fragment, per channel group (assigned once the banks exist)
+    int maxTableRadius = 0;           ///< largest table any fragment spreads with
+    double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
+
+    size_t size() const { return x.size(); }
+};
+
+/// Slabs of the depths that no sample of a pixel covers: (after, before) exclusive; before = INT32_MAX for "to
+/// the end".
+struct UnknownSlabs {
+    int32_t after, before;
+};
+
+/// How much of a pixel its samples up to and including slab `slab` leave uncovered (main alpha).
+struct SlabTransmittance {
+    int32_t slab;
+    float after;
+};
+
+/// The values every fragment carries: the samples' colour and alpha channels, then the optional visualisation
+/// channels (signed CoC diameter and in-focus matte, premultiplied by alpha like colour).
+struct FragmentChannels {
+    int colour = 0;             ///< the samples' colour and alpha channels
+    bool coc = false, matte = false;
+    std::vector<int> alphaOf;   ///< per fragment channel: the alpha channel that attenuates it (itself for alphas)
+    int alpha = 0;              ///< the main alpha "A"
+
+    int count() const { return colour + (coc ? 1 : 0) + (matte ? 1 : 0); }
+};
+
+struct FragmentField {
+    OIIO::ROI window;         ///< input pixels fragments may occupy: samples and display window, padded
+    OIIO::ROI samplesWindow;  ///< the samples' data window
+    OIIO::ROI displayWindow;  ///< the input's display window
+    int supersample = 1;
+    FragmentChannels channels;
+    std::vector<SlabFragments> slabs;  ///< front to back, consecutive slab numbers
+    /// Per pixel of samplesWindow (row-major), the ranges in unknownSlabs that hold its unknown slabs and in
+    /// transmittance its slabs' transmittances, front to back.
+    std::vector<uint32_t> unknownStart, transmittanceStart;
+    std::vector<UnknownSlabs> unknownSlabs;
+    std::vector<SlabTransmittance> transmittance;
+    long long fragments = 0, fills = 0;
+
+    /// Whether slab `slab` is unknown at input pixel (x, y): outside the samples and the display window every
+    /// slab is; inside the samples, the pixel's record says.
+    bool unknown(int slab, int x, int y) const;
+    /// The fraction of input pixel (x, y) that its samples in front of slab `slab` leave uncovered: how much of
+    /// what the slab holds there was seen (1 outside the samples).
+    float seen(int slab, int x, int y) const;
+
+private:
+    size_t samplePixel(int x, int y) const
+    {
+        return size_t(y - samplesWindow.ybegin) * size_t(samplesWindow.width()) + size_t(x - samplesWindow.xbegin);
+    }
+};
+
+struct FragmentSettings {
+    const DepthCoc* coc = nullptr;
+    const SlabScale* slabs = nullptr;
+    FragmentChannels channels;
+    double depthOfFieldNear = 0.0, depthOfFieldFar = 0.0;  ///< scene units: the matte's in-focus depths
+    int padding = 0;                                         ///< input pixels around samples and display window
+    int supersample = 1;
+};
+
+/// field ← the fragments of `samples` (a tidy deep image from toDeepSamples: colour channels, then Z, ZBack).
+/// Volume samples are first split where slabs meet (alpha 1 − (1 − α)^x inside, OIIO's split). Deterministic
+/// for any nthreads.
+void buildFragments(const OIIO::ImageBuf& samples, const FragmentSettings& settings, FragmentField& field,
+                    int nthreads);
+
+}  // namespace focus::detail

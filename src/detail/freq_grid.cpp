@@ -1,0 +1,175 @@
+#include "detail/freq_grid.h"
+
+#include <OpenImageIO/parallel.h>
+#include <OpenImageIO/strutil.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "detail/freq_fft.h"
+#include "detail/freq_occluders.h"
+#include "detail/freq_samples.h"
+#include "detail/sampling.h"
+
+namespace focus::detail {
+
+namespace {
+
+std::string checkOptions(const FrequencyOptions& options)
+{
+    if (options.grid_px < 1 || options.grid_px > 64)
+        return "grid spacing must lie in 1–64 px (got " + std::to_string(options.grid_px) + ")";
+    if (!isPowerOfTwo(options.window_px) || options.window_px < 8 || options.window_px > 64)
+        return "window must be a power of two in 8–64 px (got " + std::to_string(options.window_px) + ")";
+    if (options.spectrumSamples < 16 || options.spectrumSamples > (1 << 16))
+        return "spectrum samples must lie in 16–65536 (got " + std::to_string(options.spectrumSamples) + ")";
+    if (!(options.maxImageDensity > 0.0) || !std::isfinite(options.maxImageDensity))
+        return OIIO::Strutil::fmt::format("the most image samples per pixel must be positive (got {})",
+                                          options.maxImageDensity);
+    if (!(options.quality > 0.0) || !std::isfinite(options.quality))
+        return OIIO::Strutil::fmt::format("quality k must be positive (got {})", options.quality);
+    if (options.maxLensSamples < 1)
+        return "the most lens samples must be at least 1 (got " + std::to_string(options.maxLensSamples) + ")";
+    return validateDepthInterpretation(options.samples.depth);
+}
+
+/// Window-local masks (n×n around (x, y)) of the pixels inside the image, and of those among them in the layer
+/// of CoC `coc_px`.
+struct WindowMasks {
+    std::vector<uint8_t> inside, layer;
+};
+
+WindowMasks windowMasks(const VisibleSurfaces& s, int x, int y, int n, double coc_px)
+{
+    WindowMasks masks{std::vector<uint8_t>(size_t(n) * n, 0), std::vector<uint8_t>(size_t(n) * n, 0)};
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const int qx = x - n / 2 + i, qy = y - n / 2 + j;
+            if (qx < 0 || qy < 0 || qx >= s.colour.width || qy >= s.colour.height)
+                continue;
+            masks.inside[size_t(j) * n + i] = 1;
+            masks.layer[size_t(j) * n + i] = sameLayer(s.coc_px[s.index(qx, qy)], coc_px) ? 1 : 0;
+        }
+    return masks;
+}
+
+/// The spectrum of the visible surface around (x, y): the input's, over the pixels of its layer, with the power
+/// its pixels could not hold.
+RadialSpectrum surfaceSpectrum(const VisibleSurfaces& s, const SpectrumWindow& window, int x, int y,
+                               double maxFrequency)
+{
+    const int n = window.size();
+    const WindowMasks masks = windowMasks(s, x, y, n, s.coc_px[s.index(x, y)]);
+    return withPowerPastNyquist(maskedPowerSpectrum(s.colour, window, x - n / 2, y - n / 2, masks.layer),
+                                maxFrequency);
+}
+
+/// The spectrum of an occluder's visibility around (x, y): that of the indicator of its layer's pixels in the
+/// window, with the power past Nyquist and the slower fall-off of a conservative blocker.
+RadialSpectrum blockerSpectrum(const VisibleSurfaces& s, const SpectrumWindow& window, int x, int y, double coc_px,
+                               double maxFrequency)
+{
+    const int n = window.size();
+    const WindowMasks masks = windowMasks(s, x, y, n, coc_px);
+    const PixelPlanes indicator{n, n, 1, std::vector<float>(masks.layer.begin(), masks.layer.end())};
+    return withSlowerFallOff(
+        withPowerPastNyquist(maskedPowerSpectrum(indicator, window, 0, 0, masks.inside), maxFrequency));
+}
+
+/// The most variance a step of Δ² = 1 gives over the lens (§3.3.2's occluder energy): f(1 − f) for the
+/// fraction f of the cone of lens rays it covers, at the largest over the pixels within `footprint_px` of
+/// (x, y). The cone at the occluder's depth is the disc of diameter |CoC| (plus half a pixel); a pixel of the
+/// footprint sees between the occluder's pixels in that disc shrunk and grown by the footprint's reach.
+double stepVariance(const VisibleSurfaces& s, int x, int y, double coc_px, int footprint_px)
+{
+    const double radius = 0.5 * std::abs(coc_px) + 0.5, reach = std::sqrt(2.0) * footprint_px;
+    const int extent = int(std::ceil(radius + reach));
+    long long inner = 0, outer = 0;
+    for (int qy = std::max(0, y - extent); qy <= std::min(s.colour.height - 1, y + extent); ++qy)
+        for (int qx = std::max(0, x - extent); qx <= std::min(s.colour.width - 1, x + extent); ++qx) {
+            if (!sameLayer(s.coc_px[s.index(qx, qy)], coc_px))
+                continue;
+            const double r = std::hypot(qx - x, qy - y);
+            inner += r <= radius - reach ? 1 : 0;
+            outer += r <= radius + reach ? 1 : 0;
+        }
+    const double area = M_PI * radius * radius;
+    const double low = std::min(1.0, inner / area), high = std::min(1.0, outer / area);
+    if (low <= 0.5 && high >= 0.5)
+        return 0.25;
+    return std::max(low * (1.0 - low), high * (1.0 - high));
+}
+
+/// The image's power after the aperture in the rings of a `window_px` window.
+std::vector<double> imageRings(const std::vector<FrequencySample>& samples, int window_px, int rings)
+{
+    std::vector<double> power(size_t(rings), 0.0);
+    for (const FrequencySample& s : samples) {
+        const size_t ring = std::min(size_t(std::lround(std::abs(s.spatial) * window_px)), size_t(rings) - 1);
+        power[ring] += s.energy * aperturePower(s.angular);
+    }
+    return power;
+}
+
+/// The light-field spectrum of the primary ray of pixel (x, y): §3.2–3.4.
+struct RayAnalysis {
+    const VisibleSurfaces& surfaces;
+    const OcclusionBuffer& occlusion;
+    const SpectrumWindow& window;
+    const FrequencyOptions& options;
+    int ringWindow_px;
+
+    GridPrediction operator()(int x, int y, std::atomic<long long>& occluderCount) const
+    {
+        const double xiMax = maxBandwidth(options);
+        std::vector<FrequencySample> samples;
+        addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, xiMax),
+                          surfaces.coc_px[surfaces.index(x, y)], options.spectrumSamples, hashPixel(x, y, 0x5eed, 0));
+        const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, options.grid_px - 1);
+        for (size_t o = 0; o < occluders.size(); ++o)
+            addOccluder(samples, occluders[o].coc_px,
+                        occluders[o].contrast
+                            * stepVariance(surfaces, x, y, occluders[o].coc_px, options.grid_px - 1),
+                        blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
+                        hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
+        occluderCount += (long long)occluders.size();
+        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), lensVariance(samples), {}};
+        if (ringWindow_px > 0)
+            p.rings = imageRings(samples, ringWindow_px, SpectrumWindow::ringsFor(ringWindow_px));
+        return p;
+    }
+};
+
+}  // namespace
+
+double maxBandwidth(const FrequencyOptions& options) { return 0.5 * std::sqrt(options.maxImageDensity); }
+
+bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options, const OIIO::ROI& local,
+                 int reach_px, int ringWindow_px, FrequencyGrid& grid, std::string* error, int nthreads)
+{
+    *error = validateLens(lens);
+    if (error->empty())
+        *error = checkOptions(options);
+    if (!error->empty() || !readVisibleSurfaces(src, lens, options.samples, grid.surfaces, error, nthreads))
+        return false;
+    const OcclusionBuffer occlusion(grid.surfaces);
+    const SpectrumWindow window(options.window_px);
+    const int g = options.grid_px;
+    grid.points.clear();
+    for (int y = g / 2; y < grid.surfaces.colour.height; y += g)
+        for (int x = g / 2; x < grid.surfaces.colour.width; x += g)
+            if (x >= local.xbegin - reach_px && x < local.xend + reach_px && y >= local.ybegin - reach_px
+                && y < local.yend + reach_px)
+                grid.points.push_back({x, y, 0.0, 0.0, {}});
+    std::atomic<long long> occluders{0};
+    const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px};
+    OIIO::parallel_for(int64_t(0), int64_t(grid.points.size()), [&](int64_t i) {
+        grid.points[size_t(i)] = analyse(grid.points[size_t(i)].x, grid.points[size_t(i)].y, occluders);
+    }, OIIO::paropt(nthreads));
+    grid.silhouettes = (long long)occlusion.silhouettes();
+    grid.occluders = occluders.load();
+    return true;
+}
+
+}  // namespace focus::detail

@@ -1,0 +1,38 @@
+// The estimator's per-ray work (Soler et al. 2009 §3.1–3.4) on a sparse grid of the input's pixels: what the
+// maps splat and the windowed prediction pools.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include "detail/freq_input.h"
+#include "focus/frequency.h"
+
+namespace focus::detail {
+
+/// What the light-field spectrum of one grid pixel's primary ray predicts.
+struct GridPrediction {
+    int x = 0, y = 0;         ///< the pixel, from the data window's corner
+    double bandwidth = 0.0;   ///< ξ, cycles per pixel
+    double variance = 0.0;    ///< σ²
+    std::vector<double> rings;  ///< with ringWindow_px: the image's power after the aperture, per ring of it
+};
+
+struct FrequencyGrid {
+    VisibleSurfaces surfaces;
+    std::vector<GridPrediction> points;
+    long long silhouettes = 0, occluders = 0;
+};
+
+/// grid ← the predictions of every grid pixel (spacing options.grid_px, from grid_px/2) within `reach_px` of
+/// `local` (data-window coordinates). With ringWindow_px > 0 each keeps its image-plane power in the rings of
+/// a ringWindow_px window (ring r: r/ringWindow_px cycles per pixel, the last ring holding all beyond).
+/// False with a one-line *error when the lens, the options or the input are unusable.
+bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options, const OIIO::ROI& local,
+                 int reach_px, int ringWindow_px, FrequencyGrid& grid, std::string* error, int nthreads);
+
+/// ξ_max = √N_s / 2: the image bandwidth N_s samples per square pixel can resolve (§3.2).
+double maxBandwidth(const FrequencyOptions& options);
+
+}  // namespace focus::detail

@@ -1,0 +1,31 @@
+// What the frequency estimator reads of its input, flat or deep alike (through toDeepSamples): per pixel the
+// colour the pinhole image shows and the signed circle of confusion of its visible surface.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include "detail/freq_spectrum.h"
+#include "focus/lens.h"
+#include "focus/samples.h"
+
+namespace focus::detail {
+
+struct VisibleSurfaces {
+    PixelPlanes colour;          ///< the colour channels, composited front to back (premultiplied)
+    std::vector<double> depth;   ///< planar depth, lens units, of the sample that makes the pixel half opaque; +inf
+    std::vector<double> coc_px;  ///< signed CoC diameter of that depth, pixels (finite, even at +inf)
+
+    size_t index(int x, int y) const { return size_t(y) * colour.width + x; }
+};
+
+/// surfaces ← src's pixels (its data window). False with a one-line *error when src cannot be read as samples.
+bool readVisibleSurfaces(const OIIO::ImageBuf& src, const Lens& lens, const SampleOptions& options,
+                         VisibleSurfaces& surfaces, std::string* error, int nthreads);
+
+/// Whether two surfaces move together across the aperture: their CoCs differ by at most a pixel, or an eighth
+/// of the smaller one (the depth-slab rule of the layered defocus), so the lens sees no parallax between them.
+bool sameLayer(double cocA_px, double cocB_px);
+
+}  // namespace focus::detail

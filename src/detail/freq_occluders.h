@@ -1,0 +1,45 @@
+// The occlusion buffer of §3.3.2: the silhouettes of the depth map's discontinuities, and for a primary ray the
+// occluders among them that its double cone of lens rays meets (Fig. 5).
+#pragma once
+#include <vector>
+
+#include "detail/freq_input.h"
+
+namespace focus::detail {
+
+/// An occluder of one primary ray: one layer of silhouettes.
+struct Occluder {
+    double coc_px;    ///< signed CoC diameter at its depth
+    double contrast;  ///< Δ², the square of the radiance step across its silhouette (mean over channels)
+};
+
+class OcclusionBuffer {
+public:
+    /// Finds every pixel on the near side of a discontinuity: a 4-neighbour not in its layer (sameLayer) and
+    /// farther away. Its contrast is the step between the two sides one pixel beyond the (anti-aliased) edge.
+    explicit OcclusionBuffer(const VisibleSurfaces& surfaces);
+
+    /// The occluders of the primary ray through pixel (x, y), speaking for the pixels up to `footprint_px` away
+    /// along each axis (those a grid pixel is splatted over): silhouettes in front of its visible surface, or on
+    /// it, inside the double cone of lens rays of one of those pixels — the disc of diameter |CoC| at the
+    /// silhouette's depth around it, plus a pixel for the pixels' own extent. Silhouettes of one layer form one
+    /// occluder of their mean CoC and largest contrast (a Dirac in angle per depth, not per pixel of the edge).
+    std::vector<Occluder> occludersOf(const VisibleSurfaces& surfaces, int x, int y, int footprint_px) const;
+
+    size_t silhouettes() const { return silhouettes_.size(); }
+
+private:
+    struct Silhouette {
+        int x, y;
+        double depth, coc_px, contrast;  ///< contrast: mean over channels of Δ²
+    };
+    static constexpr int kTile_px = 16;
+    std::vector<Silhouette> silhouettes_;
+    std::vector<std::vector<int>> tiles_;  ///< indices into silhouettes_, per kTile_px square
+    int tilesX_ = 0, tilesY_ = 0;
+    double reach_px_ = 0.0;  ///< the widest double cone any silhouette can be inside of
+
+    void add(const VisibleSurfaces& surfaces, int nearX, int nearY, int farX, int farY);
+};
+
+}  // namespace focus::detail

@@ -1,0 +1,130 @@
+#include "detail/freq_samples.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "detail/bessel.h"
+#include "detail/sampling.h"
+
+namespace focus::detail {
+
+namespace {
+
+/// Independent streams of one spectrum's random numbers.
+enum Stream : uint32_t { RingChoice = 1, RingJitter, Sign, Order };
+
+double uniform(uint32_t i, uint32_t seed, Stream stream) { return uniform01(i, hashPixel(0, 0, seed, stream)); }
+
+/// The first ring whose cumulative power reaches `target`.
+size_t ringAt(const std::vector<double>& cumulative, double target)
+{
+    const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), target);
+    return std::min(size_t(it - cumulative.begin()), cumulative.size() - 1);
+}
+
+}  // namespace
+
+std::vector<double> drawFrequencies(const RadialSpectrum& spectrum, int count, uint32_t seed)
+{
+    std::vector<double> cumulative(spectrum.power.size(), 0.0);
+    for (size_t r = 1; r < spectrum.power.size(); ++r)
+        cumulative[r] = cumulative[r - 1] + std::max(spectrum.power[r], 0.0);
+    std::vector<double> frequencies(size_t(std::max(count, 0)));
+    for (int i = 0; i < count; ++i) {
+        // Stratified in the power, so the rings get their share of samples however few there are.
+        const double target = (i + uniform(uint32_t(i), seed, RingChoice)) / count * cumulative.back();
+        const double cycles = double(ringAt(cumulative, target)) - 0.5 + uniform(uint32_t(i), seed, RingJitter);
+        const double sign = uniform(uint32_t(i), seed, Sign) < 0.5 ? -1.0 : 1.0;
+        frequencies[size_t(i)] = sign * cycles / spectrum.window_px;
+    }
+    // Fisher–Yates, so that the k-th draw is not the k-th smallest: convolving two sample sets pairs them up.
+    for (int i = count - 1; i > 0; --i)
+        std::swap(frequencies[size_t(i)],
+                  frequencies[std::min(size_t(i), size_t(uniform(uint32_t(i), seed, Order) * (i + 1)))]);
+    return frequencies;
+}
+
+void addSurfaceSamples(std::vector<FrequencySample>& samples, const RadialSpectrum& spectrum, double coc_px,
+                       int count, uint32_t seed)
+{
+    const double total = spectrum.acPower();
+    if (!(total > 1e-12) || count < 1)
+        return;
+    for (double spatial : drawFrequencies(spectrum, count, seed))
+        samples.push_back({spatial, coc_px * spatial, total / count});  // §3.3.1: the shear to the focus plane
+}
+
+void addOccluder(std::vector<FrequencySample>& samples, double coc_px, double contrastEnergy,
+                 const RadialSpectrum& blocker, int count, uint32_t seed)
+{
+    if (!(blocker.acPower() > 0.0))
+        return;
+    for (int i = 0; i < count && contrastEnergy > 0.0; ++i)
+        samples.push_back({0.0, 0.0, contrastEnergy / count});
+    const std::vector<double> frequencies = drawFrequencies(blocker, int(samples.size()), seed);
+    for (size_t i = 0; i < samples.size(); ++i) {
+        samples[i].spatial += frequencies[i];
+        samples[i].angular += coc_px * frequencies[i];  // a Dirac in angle at the occluder, sheared to the focus plane
+    }
+}
+
+double apertureAmplitude(double angular)
+{
+    // 2J₁(πω)/(πω) on a table fine enough for linear interpolation (error < 1e-4): the estimator asks for
+    // millions of values, each a Bessel series.
+    constexpr double kStep = 1.0 / 64, kEnd = 128.0;
+    static const std::vector<double> table = [] {
+        std::vector<double> t(size_t(kEnd / kStep) + 2);
+        t[0] = 1.0;
+        for (size_t i = 1; i < t.size(); ++i)
+            t[i] = 2.0 * besselJ1(M_PI * kStep * i) / (M_PI * kStep * i);
+        return t;
+    }();
+    const double w = std::abs(angular);
+    if (w >= kEnd)
+        return 2.0 * besselJ1(M_PI * w) / (M_PI * w);
+    const size_t i = size_t(w / kStep);
+    const double t = w / kStep - double(i);
+    return table[i] + t * (table[i + 1] - table[i]);
+}
+
+double aperturePower(double angular)
+{
+    const double a = apertureAmplitude(angular);
+    return a * a;
+}
+
+double imageBandwidth(const std::vector<FrequencySample>& samples, double fraction)
+{
+    std::vector<std::pair<double, double>> passed;  // |ωs|, power after the aperture
+    double total = 0.0;
+    for (const FrequencySample& s : samples) {
+        const double power = s.energy * aperturePower(s.angular);
+        passed.emplace_back(std::abs(s.spatial), power);
+        total += power;
+    }
+    if (!(total > 0.0))
+        return 0.0;
+    std::sort(passed.begin(), passed.end());
+    double below = 0.0;
+    for (const auto& [frequency, power] : passed) {
+        below += power;
+        if (below >= fraction * total)
+            return frequency;
+    }
+    return passed.back().first;
+}
+
+double lensVariance(const std::vector<FrequencySample>& samples)
+{
+    double variance = 0.0;
+    for (const FrequencySample& s : samples) {
+        // A cosine of angular frequency ω and phase φ over the aperture has mean â(ω)·cos φ and mean square
+        // (1 + â(2ω)·cos 2φ)/2; its variance, at the phase that makes it largest, in units of its power.
+        const double k1 = apertureAmplitude(s.angular), k2 = apertureAmplitude(2.0 * s.angular);
+        variance += s.energy * std::max(1.0 + k2 - 2.0 * k1 * k1, 1.0 - k2);
+    }
+    return variance;
+}
+
+}  // namespace focus::detail

@@ -1,0 +1,253 @@
+#include "detail/infill.h"
+
+#include <OpenImageIO/parallel.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+
+namespace focus::detail {
+
+namespace {
+
+constexpr int kUnknown = INT_MAX;
+
+/// A pixel's slab counts as a source of the estimate when at least this much of it was seen.
+constexpr float kSeenEnough = 0.5f;
+/// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
+/// cost grows with its square.
+constexpr int kWidestMean_px = 4;
+
+/// One slab over the field's window: per pixel the sum of its fragments' values and their alpha-weighted radius
+/// (what it passes on to the rings), when it became known (0: from the samples; step n: by the n-th ring;
+/// kUnknown: not yet), and whether an estimate there becomes a fragment (the slab was unknown there).
+struct SlabGrid {
+    OIIO::ROI window;
+    int channels = 0;
+    std::vector<float> values, radius;
+    std::vector<int> knownAt;
+    std::vector<uint8_t> content, receives;
+
+    size_t index(int x, int y) const
+    {
+        return size_t(y - window.ybegin) * size_t(window.width()) + size_t(x - window.xbegin);
+    }
+    float* valuesAt(size_t p) { return &values[p * size_t(channels)]; }
+};
+
+/// The pixels the slab's fragments occupy, grown by `margin` (no farther than the field's window).
+OIIO::ROI slabWindow(const FragmentField& field, const SlabFragments& slab, int margin)
+{
+    OIIO::ROI box(INT_MAX, INT_MIN, INT_MAX, INT_MIN);
+    for (int y = field.window.ybegin; y < field.window.yend; ++y) {
+        const size_t row = size_t(y - field.window.ybegin);
+        for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
+            box.xbegin = std::min(box.xbegin, int(slab.x[f])), box.xend = std::max(box.xend, int(slab.x[f]) + 1);
+            box.ybegin = std::min(box.ybegin, y), box.yend = std::max(box.yend, y + 1);
+        }
+    }
+    box.xbegin -= margin, box.xend += margin, box.ybegin -= margin, box.yend += margin;
+    return OIIO::roi_intersection(box, field.window);
+}
+
+/// The grid over `window`: the slab's fragments summed per pixel, what is known where.
+void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OIIO::ROI& window, SlabGrid& grid)
+{
+    grid.window = window;
+    grid.channels = field.channels.count();
+    const size_t n = window.npixels();
+    grid.values.assign(n * size_t(grid.channels), 0.0f);
+    grid.radius.assign(n, 0.0f);
+    grid.content.assign(n, 0);
+    grid.knownAt.resize(n);
+    grid.receives.resize(n);
+    for (int y = window.ybegin; y < window.yend; ++y)
+        for (int x = window.xbegin; x < window.xend; ++x) {
+            const size_t p = grid.index(x, y);
+            grid.receives[p] = field.unknown(slab.slab, x, y);
+            grid.knownAt[p] = grid.receives[p] || field.seen(slab.slab, x, y) < kSeenEnough ? kUnknown : 0;
+        }
+    std::vector<float> weight(n, 0.0f);
+    for (int y = window.ybegin; y < window.yend; ++y) {
+        const size_t row = size_t(y - field.window.ybegin);
+        for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
+            const size_t p = grid.index(slab.x[f], y);
+            const float* v = &slab.values[size_t(f) * size_t(grid.channels)];
+            for (int c = 0; c < grid.channels; ++c)
+                grid.valuesAt(p)[c] += v[c];
+            // The radius of a pixel is its fragments' alpha-weighted mean (a tiny floor keeps alpha-0 glows).
+            const float w = std::max(v[field.channels.alpha], 1e-6f);
+            grid.radius[p] += w * slab.radius_px[f];
+            weight[p] += w;
+            grid.content[p] = 1;
+        }
+    }
+    for (size_t p = 0; p < n; ++p)
+        if (grid.content[p])
+            grid.radius[p] /= weight[p];
+}
+
+template <class F>
+void forNeighbours(const OIIO::ROI& w, int x, int y, F f)
+{
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            if ((dx || dy) && w.contains(x + dx, y + dy))
+                f(x + dx, y + dy);
+}
+
+/// The unknown pixels next to a known one holding fragments: the first ring (the estimate spreads from the slab's
+/// surfaces; where none are near, the unknown stays empty).
+std::vector<size_t> firstRing(const SlabGrid& grid)
+{
+    std::vector<size_t> ring;
+    for (int y = grid.window.ybegin; y < grid.window.yend; ++y)
+        for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
+            if (grid.knownAt[grid.index(x, y)] != kUnknown)
+                continue;
+            bool touches = false;
+            forNeighbours(grid.window, x, y, [&](int qx, int qy) {
+                const size_t q = grid.index(qx, qy);
+                touches |= grid.knownAt[q] == 0 && grid.content[q];
+            });
+            if (touches)
+                ring.push_back(grid.index(x, y));
+        }
+    return ring;
+}
+
+/// Ring `step`: every pixel takes the mean of the pixels within `reach` known before this step (the slab's own
+/// blur averages the estimate over its circle of confusion anyway, and a wider mean does not copy one row of a
+/// fine texture into the hole), then is known.
+void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int reach)
+{
+    const int C = grid.channels, W = grid.window.width();
+    std::vector<float> values(ring.size() * size_t(C), 0.0f), radius(ring.size(), 0.0f);
+    std::vector<uint8_t> content(ring.size(), 0);
+    for (size_t i = 0; i < ring.size(); ++i) {
+        const int x = grid.window.xbegin + int(ring[i] % size_t(W)), y = grid.window.ybegin + int(ring[i] / size_t(W));
+        int known = 0, withContent = 0;
+        const OIIO::ROI box(std::max(x - reach, grid.window.xbegin), std::min(x + reach + 1, grid.window.xend),
+                            std::max(y - reach, grid.window.ybegin), std::min(y + reach + 1, grid.window.yend));
+        for (int qy = box.ybegin; qy < box.yend; ++qy)
+            for (int qx = box.xbegin; qx < box.xend; ++qx) {
+                const size_t q = grid.index(qx, qy);
+                if (grid.knownAt[q] >= step)
+                    continue;
+                ++known;
+                for (int c = 0; c < C; ++c)
+                    values[i * size_t(C) + size_t(c)] += grid.valuesAt(q)[c];
+                if (grid.content[q]) {
+                    radius[i] += grid.radius[q];
+                    ++withContent;
+                }
+            }
+        for (int c = 0; c < C; ++c)
+            values[i * size_t(C) + size_t(c)] /= float(known);
+        if (withContent > 0) {
+            radius[i] /= float(withContent);
+            content[i] = 1;
+        }
+    }
+    for (size_t i = 0; i < ring.size(); ++i) {
+        std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
+        grid.radius[ring[i]] = radius[i];
+        grid.content[ring[i]] = content[i];
+        grid.knownAt[ring[i]] = step;
+    }
+}
+
+/// The unknown neighbours of the pixels of `ring` that received something, in scan order.
+std::vector<size_t> nextRing(const SlabGrid& grid, const std::vector<size_t>& ring, std::vector<int>& queued, int step)
+{
+    std::vector<size_t> next;
+    const int W = grid.window.width();
+    for (size_t p : ring) {
+        if (!grid.content[p])
+            continue;
+        const int x = grid.window.xbegin + int(p % size_t(W)), y = grid.window.ybegin + int(p / size_t(W));
+        forNeighbours(grid.window, x, y, [&](int qx, int qy) {
+            const size_t q = grid.index(qx, qy);
+            if (grid.knownAt[q] == kUnknown && queued[q] != step) {
+                queued[q] = step;
+                next.push_back(q);
+            }
+        });
+    }
+    std::sort(next.begin(), next.end());
+    return next;
+}
+
+/// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x.
+void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab)
+{
+    const int C = grid.channels;
+    SlabFragments merged;
+    merged.slab = slab.slab;
+    merged.maxAbsRadius_px = slab.maxAbsRadius_px;
+    merged.rowStart.push_back(0);
+    for (int y = field.window.ybegin; y < field.window.yend; ++y) {
+        const size_t row = size_t(y - field.window.ybegin);
+        uint32_t f = slab.rowStart[row];
+        auto keepUpTo = [&](int x) {  // the slab's own fragments left of x
+            for (; f < slab.rowStart[row + 1] && slab.x[f] < x; ++f) {
+                merged.x.push_back(slab.x[f]);
+                merged.radius_px.push_back(slab.radius_px[f]);
+                merged.values.insert(merged.values.end(), &slab.values[size_t(f) * C], &slab.values[size_t(f) * C] + C);
+                merged.filled.push_back(0);
+            }
+        };
+        const bool inGrid = y >= grid.window.ybegin && y < grid.window.yend;
+        for (int x = grid.window.xbegin; inGrid && x < grid.window.xend; ++x) {
+            keepUpTo(x + 1);
+            const size_t p = grid.index(x, y);
+            if (grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p]) {
+                merged.x.push_back(x);
+                merged.radius_px.push_back(grid.radius[p]);
+                merged.values.insert(merged.values.end(), &grid.values[p * C], &grid.values[p * C] + C);
+                merged.filled.push_back(1);
+            }
+        }
+        keepUpTo(INT_MAX);
+        merged.rowStart.push_back(uint32_t(merged.x.size()));
+    }
+    slab = std::move(merged);
+}
+
+void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps)
+{
+    const int s = field.supersample;
+    const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
+    thread_local SlabGrid grid;
+    thread_local std::vector<int> queued;
+    prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid);
+    queued.assign(grid.knownAt.size(), 0);
+    std::vector<size_t> ring = firstRing(grid);
+    for (int step = 1; step <= steps && !ring.empty(); ++step) {
+        fillRing(grid, ring, step, reach);
+        ring = nextRing(grid, ring, queued, step);
+    }
+    mergeFills(field, grid, slab);
+}
+
+}  // namespace
+
+void inFill(FragmentField& field, int nthreads)
+{
+    // Steps per slab: what can show through the spread of the slabs in front, plus the slab's own spread.
+    std::vector<int> steps(field.slabs.size());
+    double widestInFront = 0.0;
+    for (size_t i = 0; i < field.slabs.size(); ++i) {
+        steps[i] = int(std::ceil((widestInFront + field.slabs[i].maxAbsRadius_px) * field.supersample)) + 1;
+        widestInFront = std::max(widestInFront, field.slabs[i].maxAbsRadius_px);
+    }
+    OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
+        if (field.slabs[size_t(i)].size() > 0)
+            inFillSlab(field, field.slabs[size_t(i)], steps[size_t(i)]);
+    }, OIIO::paropt(nthreads));
+    field.fills = 0;
+    for (const SlabFragments& slab : field.slabs)
+        field.fills += std::count(slab.filled.begin(), slab.filled.end(), uint8_t(1));
+}
+
+}  // namespace focus::detail
