@@ -5,4 +5,6 @@ foreach(src ${FOCUS_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE focus benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${FOCUS_WARNINGS})
+  target_compile_definitions(${name} PRIVATE FOCUS_BENCH_SAMPLES="${PROJECT_SOURCE_DIR}/samples"
+                                             FOCUS_BENCH_SHARED="${PROJECT_SOURCE_DIR}/../shared")
 endforeach()

@@ -12,6 +12,10 @@
 #include <cmath>
 #include <iostream>
 
+#include "test_support.h"
+
+using focus::test::potmesilLens;
+
 namespace {
 
 constexpr int kSize_px = 128;
@@ -56,17 +60,6 @@ BandedRmse rmseRgb(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const std::
             count[k] += 3;
         }
     return {std::sqrt(sum[0] / std::max(1LL, count[0])), std::sqrt(sum[1] / std::max(1LL, count[1]))};
-}
-
-focus::Lens potmesilLens(double fNumber, double focus_mm)
-{
-    focus::Lens lens;
-    lens.focalLength_mm = 55.0;
-    lens.sensorWidth_mm = 30.0;
-    lens.sceneUnits = focus::LengthUnit::Millimetre;
-    lens.fNumber = fNumber;
-    lens.focusDistance_mm = focus_mm;
-    return lens;
 }
 
 TEST(Fidelity, DefocusOfPinholeMatchesThinLensAwayFromSilhouettes)

@@ -25,6 +25,9 @@
 #include <iostream>
 #include <random>
 
+using focus::test::loadSample;
+using focus::test::sceneLens;
+
 namespace {
 
 using Complex = std::complex<double>;
@@ -396,26 +399,6 @@ TEST(FrequencyMaps, LogToneMapSpansThreeDecades)
 }
 
 // ---- Validation (§4.1, Figs. 6 and 7) ------------------------------------------------------------------------
-
-focus::Scene loadSample(const std::string& file)
-{
-    focus::Scene scene;
-    std::string why;
-    EXPECT_TRUE(focus::loadScene(std::string(FOCUS_SOURCE_DIR) + "/samples/" + file, scene, &why)) << why;
-    return scene;
-}
-
-/// The scene camera's lens at `fNumber`, focused at `focus` scene units.
-focus::Lens sceneLens(const focus::Scene& scene, double fNumber, double focus)
-{
-    focus::Lens lens;
-    lens.focalLength_mm = scene.camera.focalLength_mm;
-    lens.sensorWidth_mm = scene.camera.sensorWidth_mm;
-    lens.sceneUnits = scene.units;
-    lens.fNumber = fNumber;
-    lens.focusDistance_mm = focus * focus::millimetresPer(scene.units);
-    return lens;
-}
 
 TEST(FrequencyRender, TheLensVarianceChannelIsTheSpreadOfThePixelsRays)
 {

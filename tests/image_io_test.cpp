@@ -118,8 +118,9 @@ TEST(ImageIo, FuzzerRegressionFilesAreReadOrRefused)
         SCOPED_TRACE(file);
         OIIO::ImageBuf buf;
         std::string error;
-        if (!focus::readImage(file, buf, &error, 0, uint64_t(256) << 20))
+        if (!focus::readImage(file, buf, &error, 0, uint64_t(256) << 20)) {
             EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+        }
     }
 }
 

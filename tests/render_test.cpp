@@ -17,14 +17,8 @@
 namespace {
 
 using focus::test::scratchDir;
-
-focus::Scene loadSample(const std::string& name)
-{
-    focus::Scene scene;
-    std::string error;
-    EXPECT_TRUE(focus::loadScene(std::string(FOCUS_SOURCE_DIR) + "/samples/" + name, scene, &error)) << error;
-    return scene;
-}
+using focus::test::loadSample;
+using focus::test::potmesilLens;
 
 focus::Scene sceneFromJson(const std::string& json)
 {
@@ -45,18 +39,6 @@ OIIO::ImageBuf throughExr(const OIIO::ImageBuf& image)
     OIIO::ImageBuf back;
     EXPECT_TRUE(focus::readImage(path, back, &error)) << error;
     return back;
-}
-
-/// The 55 mm lens of the paper's test scene, in its millimetre scene units.
-focus::Lens potmesilLens(double fNumber, double focus_mm)
-{
-    focus::Lens lens;
-    lens.focalLength_mm = 55.0;
-    lens.sensorWidth_mm = 30.0;
-    lens.fNumber = fNumber;
-    lens.focusDistance_mm = focus_mm;
-    lens.sceneUnits = focus::LengthUnit::Millimetre;
-    return lens;
 }
 
 /// Per-channel RMS and mean of a − b over channels [0, channels).

@@ -10,6 +10,7 @@
 namespace {
 
 using focus::test::scratchDir;
+using focus::test::lineCount;
 
 std::string samplePath(const std::string& name) { return std::string(FOCUS_SOURCE_DIR) + "/samples/" + name; }
 
@@ -28,8 +29,6 @@ std::string sceneWith(const std::string& shapes, const std::string& camera = kCa
 {
     return "{" + camera + R"(, "materials": {"grey": {"albedo": 0.5}}, "shapes": [)" + shapes + "]}";
 }
-
-int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 /// Loads `json` expecting failure; returns the error after checking it is one line naming the file.
 std::string loadError(const std::string& json)

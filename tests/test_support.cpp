@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imagecache.h>
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -94,6 +95,87 @@ OIIO::ImageBuf makeImage(int width, int height, const std::vector<std::string>& 
     OIIO::ImageBuf buf(spec);
     OIIO::ImageBufAlgo::zero(buf);
     return buf;
+}
+
+std::string sample(const std::string& name) { return std::string(FOCUS_SOURCE_DIR) + "/samples/" + name; }
+
+focus::Scene loadSample(const std::string& name)
+{
+    focus::Scene scene;
+    std::string why;
+    EXPECT_TRUE(focus::loadScene(sample(name), scene, &why)) << why;
+    return scene;
+}
+
+focus::Lens sceneLens(const focus::Scene& scene, double fNumber, double focus)
+{
+    focus::Lens lens;
+    lens.focalLength_mm = scene.camera.focalLength_mm;
+    lens.sensorWidth_mm = scene.camera.sensorWidth_mm;
+    lens.sceneUnits = scene.units;
+    lens.fNumber = fNumber;
+    lens.focusDistance_mm = focus * focus::millimetresPer(scene.units);
+    return lens;
+}
+
+focus::Lens potmesilLens(double fNumber, double focus_mm)
+{
+    focus::Lens lens;
+    lens.focalLength_mm = 55.0;
+    lens.sensorWidth_mm = 30.0;
+    lens.fNumber = fNumber;
+    lens.focusDistance_mm = focus_mm;
+    lens.sceneUnits = focus::LengthUnit::Millimetre;
+    return lens;
+}
+
+int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+OIIO::ImageBuf readBack(const std::string& path)
+{
+    OIIO::ImageBuf buf(path);
+    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
+    OIIO::ImageCache::create(true)->invalidate(OIIO::ustring(path));
+    return buf;
+}
+
+/// Pixels within `radius_px` of a change of surface id of the pinhole render, at least `radius_px` from the
+/// frame's edge (a post-process cannot see past the frame, the thin-lens render can).
+std::vector<bool> silhouetteBand(const OIIO::ImageBuf& pinhole, int radius_px)
+{
+    const int idChannel = pinhole.spec().channelindex("id");
+    const int w = pinhole.spec().width, h = pinhole.spec().height;
+    auto id = [&](int x, int y) { return pinhole.getchannel(x, y, 0, idChannel); };
+    std::vector<bool> band(size_t(w) * h, false);
+    for (int y = 0; y + 1 < h; ++y)
+        for (int x = 0; x + 1 < w; ++x) {
+            if (id(x, y) == id(x + 1, y) && id(x, y) == id(x, y + 1))
+                continue;
+            for (int dy = -radius_px; dy <= radius_px; ++dy)
+                for (int dx = -radius_px; dx <= radius_px; ++dx) {
+                    const int bx = x + dx, by = y + dy;
+                    if (bx >= radius_px && bx < w - radius_px && by >= radius_px && by < h - radius_px)
+                        band[size_t(by) * w + bx] = true;
+                }
+        }
+    return band;
+}
+
+/// Mean square of (a − b)·scale over the band's pixels, R, G and B.
+double bandMeanSquare(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const std::vector<bool>& band,
+                      double scale)
+{
+    double sum = 0.0;
+    long long n = 0;
+    const int w = b.spec().width, h = b.spec().height;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (band[size_t(y) * w + x])
+                for (int c = 0; c < 3; ++c, ++n) {
+                    const double d = (double(a.getchannel(x, y, 0, c)) - b.getchannel(x, y, 0, c)) * scale;
+                    sum += d * d;
+                }
+    return sum / double(std::max(1LL, n));
 }
 
 }  // namespace focus::test

@@ -5,6 +5,9 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include "focus/lens.h"
+#include "focus/scene.h"
+
 namespace focus::test {
 
 /// A fresh, empty folder for the calling test (under the system temp folder).
@@ -30,5 +33,32 @@ void writeExr(const OIIO::ImageBuf& buf, const std::string& path);
 
 /// A width×height float image with the given channels, all zero.
 OIIO::ImageBuf makeImage(int width, int height, const std::vector<std::string>& channels);
+
+/// The path of a bundled sample: FOCUS_SOURCE_DIR/samples/NAME.
+std::string sample(const std::string& name);
+
+/// The scene samples/NAME; fails the test when it does not load.
+focus::Scene loadSample(const std::string& name);
+
+/// The scene camera's lens at f/fNumber focused at `focus` (scene units).
+focus::Lens sceneLens(const focus::Scene& scene, double fNumber, double focus);
+
+/// The 55 mm lens on 30 mm film of Potmesil's test scene, in its millimetre scene units.
+focus::Lens potmesilLens(double fNumber, double focus_mm);
+
+/// Lines in a tool's stderr.
+int lineCount(const std::string& s);
+
+/// An image file read back as float; fails the test when it cannot be read. The image cache forgets the file,
+/// so a later run that rewrites it is read afresh.
+OIIO::ImageBuf readBack(const std::string& path);
+
+/// Pixels within `radius_px` of a change of surface id of the pinhole render, at least `radius_px` from the
+/// frame's edge (a post-process cannot see past the frame, the thin-lens render can).
+std::vector<bool> silhouetteBand(const OIIO::ImageBuf& pinhole, int radius_px);
+
+/// Mean square of (a − b)·scale over the band's pixels, R, G and B.
+double bandMeanSquare(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const std::vector<bool>& band,
+                      double scale = 1.0);
 
 }  // namespace focus::test

@@ -19,6 +19,7 @@
 namespace {
 
 using focus::test::scratchDir;
+using focus::test::potmesilLens;
 
 /// The paper's camera: 55 mm on 30 mm film at the origin looking along +z, scene units mm.
 focus::VolumeCamera potmesilCamera(int size)
@@ -282,17 +283,6 @@ focus::Scene potmesilScene(int size)
     EXPECT_TRUE(focus::loadScene(std::string(FOCUS_SOURCE_DIR) + "/samples/potmesil.json", scene, &error)) << error;
     scene.camera.width = scene.camera.height = size;
     return scene;
-}
-
-focus::Lens potmesilLens(double fNumber, double focus_mm)
-{
-    focus::Lens lens;
-    lens.focalLength_mm = 55.0;
-    lens.sensorWidth_mm = 30.0;
-    lens.fNumber = fNumber;
-    lens.focusDistance_mm = focus_mm;
-    lens.sceneUnits = focus::LengthUnit::Millimetre;
-    return lens;
 }
 
 /// The shipped puff (samples/puff.vdb) and the potmesil surfaces as one deep image, and its flattened composite.

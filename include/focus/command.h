@@ -63,6 +63,7 @@ public:
     std::string outputColorSpace;              ///< --tocolorspace: for the next output, then cleared
     int verbosity = 1;                         ///< 0 = -q, 1 = normal, 2 = -v
     int nthreads = 0;
+    bool stats = false;                        ///< --stats: commands print what their work measured as JSON on `out`
     uint64_t maxMemory_bytes = 0;              ///< --maxmem: what reading an input may take; 0 = defaultMaxMemory_bytes()
     std::ostream& out;
     std::ostream& err;

@@ -23,7 +23,25 @@ bool runDeepMerge(focus::Session& s, const focus::Modifiers&, const std::vector<
     return true;
 }
 
+bool runFlatten(focus::Session& s, const focus::Modifiers&, const std::vector<std::string>&)
+{
+    focus::StackImage* top = s.top("--flatten");
+    if (!top)
+        return false;
+    if (!top->buf->deep())
+        return s.fail("--flatten: " + top->name + " is not a deep image");
+    auto flat = std::make_shared<OIIO::ImageBuf>();
+    if (!OIIO::ImageBufAlgo::flatten(*flat, *top->buf, {}, s.nthreads))
+        return s.fail("--flatten: " + top->name + ": " + flat->geterror());
+    *top = {flat, "flatten(" + top->name + ")"};
+    return true;
+}
+
 focus::CommandRegistrar deepMergeCommand{focus::Command{
     "--deepmerge", "", 0, "Merge the two top deep images into one (as oiiotool --deepmerge)", {}, runDeepMerge}};
+
+focus::CommandRegistrar flattenCommand{focus::Command{
+    "--flatten", "", 0, "Composite the top deep image's samples into a flat image (as oiiotool --flatten)", {},
+    runFlatten}};
 
 }  // namespace

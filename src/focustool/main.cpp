@@ -125,6 +125,13 @@ int main(int argc, const char** argv)
     });
     ap.arg("-v").help("Verbose: print what each command does").action([&](OIIO::cspan<const char*>) { session.verbosity = 2; });
     ap.arg("-q").help("Quiet: only errors").action([&](OIIO::cspan<const char*>) { session.verbosity = 0; });
+    // Set before any command runs, wherever it stands on the line.
+    for (int i = 1; i < argc; ++i)
+        session.stats = session.stats || std::string(argv[i]) == "--stats";
+    ap.arg("--stats")
+        .help("Print one JSON object per command that measures its work (--refocus: image_samples, lens_rays, "
+              "seconds) on stdout")
+        .action([](OIIO::cspan<const char*>) {});
     ap.arg("--threads %d:N").help("Threads to use (0 = all cores)").action([&](OIIO::cspan<const char*> a) {
         session.nthreads = OIIO::Strutil::stoi(a[1]);
     });

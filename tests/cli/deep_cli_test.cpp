@@ -1,4 +1,4 @@
-// Deep and depth-AOV inputs end to end: --deepmerge against oiiotool's, --camera and --defocus taking the lens
+// Deep and depth-AOV inputs end to end: --deepmerge against oiiotool's, --flatten against OIIO's, --camera and --defocus taking the lens
 // from the header, --depth attaching a depth file, the layered and eq. 22 methods.
 #include "test_support.h"
 
@@ -12,24 +12,16 @@
 
 using focus::test::runFocustool;
 using focus::test::scratchDir;
+using focus::test::sample;
+using focus::test::lineCount;
+using focus::test::readBack;
 
 namespace {
-
-std::string sample(const std::string& name) { return std::string(FOCUS_SOURCE_DIR) + "/samples/" + name; }
-
-OIIO::ImageBuf readBack(const std::string& path)
-{
-    OIIO::ImageBuf buf(path);
-    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
-    return buf;
-}
 
 double maxDifference(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
 {
     return OIIO::ImageBufAlgo::compare(a, b, 0.0f, 0.0f).maxerror;
 }
-
-int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(DeepCli, DeepMergeThenRefocusIsTheRefocusOfOiiotoolsMerge)
 {
@@ -62,6 +54,23 @@ TEST(DeepCli, DeepMergeNeedsTwoDeepImages)
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("not a deep image"), std::string::npos) << r.err;
+}
+
+TEST(DeepCli, FlattenIsOiiosFlattenAndRefusesFlatImages)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--scene", sample("edges.json"), "--render:mode=deep:hits=all:width=24:height=16",
+                           "-o:type=float", dir + "/deep.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runFocustool({dir + "/deep.exr", "--flatten", "-o:type=float", dir + "/flat.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const OIIO::ImageBuf ours = readBack(dir + "/flat.exr");
+    EXPECT_FALSE(ours.deep());
+    EXPECT_EQ(maxDifference(ours, OIIO::ImageBufAlgo::flatten(readBack(dir + "/deep.exr"))), 0.0);
+    r = runFocustool({dir + "/flat.exr", "--flatten"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("is not a deep image"), std::string::npos) << r.err;
 }
 
 TEST(DeepCli, CameraTakesTheHeaderAndTheModifiersWin)

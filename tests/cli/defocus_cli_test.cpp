@@ -11,15 +11,9 @@
 
 using focus::test::runFocustool;
 using focus::test::scratchDir;
+using focus::test::readBack;
 
 namespace {
-
-OIIO::ImageBuf readBack(const std::string& path)
-{
-    OIIO::ImageBuf buf(path);
-    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
-    return buf;
-}
 
 TEST(DefocusCli, RefocusesTheSampleScene)
 {

@@ -11,10 +11,9 @@
 
 using focus::test::runFocustool;
 using focus::test::scratchDir;
+using focus::test::lineCount;
 
 namespace {
-
-int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(Focustool, LensInfoPrintsTable1RowAsJson)
 {

@@ -10,10 +10,9 @@
 
 using focus::test::runFocustool;
 using focus::test::scratchDir;
+using focus::test::sample;
 
 namespace {
-
-std::string sample(const std::string& name) { return std::string(FOCUS_SOURCE_DIR) + "/samples/" + name; }
 
 const char* kPotmesilLens = "--lens:focal=55:sensor=30:units=mm:fstop=2.8:focus=550";
 

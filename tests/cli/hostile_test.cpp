@@ -24,6 +24,7 @@ using focus::test::makeImage;
 using focus::test::runFocustool;
 using focus::test::scratchDir;
 using focus::test::writeExr;
+using focus::test::readBack;
 
 namespace {
 
@@ -46,14 +47,6 @@ void setPixel(OIIO::ImageBuf& buf, int x, int y, int channel, float value)
     buf.getpixel(x, y, pixel.data());
     pixel[size_t(channel)] = value;
     buf.setpixel(x, y, pixel.data());
-}
-
-OIIO::ImageBuf readBack(const std::string& path)
-{
-    OIIO::ImageBuf buf(path);
-    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
-    OIIO::ImageCache::create(true)->invalidate(OIIO::ustring(path));
-    return buf;
 }
 
 bool allFinite(const OIIO::ImageBuf& buf)

@@ -12,19 +12,11 @@
 
 using focus::test::runFocustool;
 using focus::test::scratchDir;
+using focus::test::sample;
+using focus::test::lineCount;
+using focus::test::readBack;
 
 namespace {
-
-std::string sample(const std::string& name) { return std::string(FOCUS_SOURCE_DIR) + "/samples/" + name; }
-
-int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
-
-OIIO::ImageBuf readBack(const std::string& path)
-{
-    OIIO::ImageBuf buf(path);
-    EXPECT_TRUE(buf.read(0, 0, true, OIIO::TypeFloat)) << buf.geterror();
-    return buf;
-}
 
 /// The potmesil scene's deep render at 32×32: the beauty whose camera the fog is rendered through.
 std::string renderBeauty(const std::string& dir)

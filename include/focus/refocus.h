@@ -1,0 +1,61 @@
+// Refocusing a deep image by tracing thin-lens rays through it (layered-depth-image ray marching), with
+// uniform stratified lens sampling or the adaptive image and lens sampling of Soler et al. 2009 (§3.4): image
+// samples drawn by the estimator's density ρ (eq. 5), lens samples per image sample by eq. 6, Gaussian
+// reconstruction from a constant number of neighbours (§3.4.3). ImageBufAlgo style: errors go to
+// dst.errorfmt(), results never depend on nthreads.
+#pragma once
+#include <OpenImageIO/imagebuf.h>
+
+#include "focus/frequency.h"
+#include "focus/lens.h"
+#include "focus/samples.h"
+
+namespace focus {
+
+struct RefocusStats {
+    long long image_samples = 0;  ///< radiance estimates: pixels (uniform) or importance-drawn points (adaptive)
+    long long lens_rays = 0;      ///< thin-lens rays marched through the deep image
+    double seconds = 0.0;         ///< wall time, the frequency maps included
+};
+
+struct RefocusOptions {
+    /// false: every pixel integrates `spp` stratified film-and-lens samples. true: §3.4's adaptive sampling.
+    bool adaptive = false;
+    int spp = 64;
+    /// Adaptive: the estimator's settings; `frequency.quality` is k of eq. 6.
+    FrequencyOptions frequency;
+    /// Adaptive: the reconstruction's constant number of neighbours (§3.4.3).
+    int neighbours = 8;
+    /// Adaptive: the least image-sample density, per square pixel, wherever ρ is lower. A Gaussian is no ideal
+    /// low-pass: sparser than one sample per 2 × 2 pixels, the ramps of blurred edges come back blocky.
+    double minDensity = 0.25;
+    /// Half-thickness of a point sample relative to its depth; ≤ 0: 0.5·tan 75° / f_px (see refocus()).
+    double depthTolerance = 0.0;
+    uint32_t seed = 0;
+    SampleOptions samples;  ///< how the input's depth is read (a flat input is one point sample per pixel)
+    RefocusStats* stats = nullptr;
+};
+
+/// dst ← deepSrc seen through `lens`: for a film point p and a lens point l on the unit disc, the thin-lens ray
+/// through the point of the focus plane that p sees projects into the pinhole image as the segment
+/// p + l·r(z), r the signed CoC radius (sampleCocRadius_px) at depth z, from the nearest sample's depth to the
+/// farthest. The ray marches that segment pixel by pixel (a 2-D DDA); in each pixel it meets the samples whose
+/// depth range overlaps the depths the ray spans there, composited front to back with `over` until opaque:
+/// a volume sample [Z, ZBack) by the share of it crossed (alpha 1 − (1 − α)^share), a point sample when its
+/// depth ± depthTolerance·Z overlaps. The tolerance is the depth a surface patch one pixel wide spans when seen
+/// at up to 75° from the view direction (±½ px · tan 75° / f_px, f_px the focal length in pixels): without it a
+/// ray crossing a sloped surface can pass between the depths of two neighbouring pixels. Nothing is guessed:
+/// what the deep image holds is all the ray sees.
+///
+/// Uniform: each output pixel is the mean of `spp` rays from correlated multi-jittered film points in the pixel
+/// and lens points on the disc. Adaptive: the frequency maps of deepSrc (frequencyMaps) give ρ and n per pixel;
+/// image samples are placed with density max(ρ, minDensity) by a hierarchical (Bayer-ordered) threshold,
+/// each integrates n stratified lens points with its film point fixed, and each pixel is the Gaussian-weighted
+/// mean of its `neighbours` nearest samples (σ 0.3–0.7 of their spacing 1/√ρ, wider where sparser).
+///
+/// Output: the colour and alpha channels of deepSrc (all but Z and ZBack), premultiplied, float, covering `roi`
+/// (default: deepSrc's display window), its display window and metadata deepSrc's.
+bool refocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& deepSrc, const Lens& lens, const RefocusOptions& options,
+             OIIO::ROI roi = {}, int nthreads = 0);
+
+}  // namespace focus

@@ -1,0 +1,85 @@
+// --refocus replaces the top image (deep, or flat with depth) with thin-lens rays marched through it: uniform
+// stratified lens sampling (adaptive=0, the baseline) or the adaptive sampling of Soler et al. 2009 §3.4
+// (adaptive=1). With the global --stats it prints {image_samples, lens_rays, seconds} as JSON on stdout.
+#include "focus/camera.h"
+#include "focus/command.h"
+#include "focus/refocus.h"
+
+#include <OpenImageIO/strutil.h>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
+    {"adaptive", "0 = uniform stratified lens sampling at every pixel (default), 1 = Soler et al. 2009 §3.4"},
+    {"spp", "adaptive=0: lens rays per pixel (default 64)"},
+    {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) lens rays per image sample (default 1000)"},
+    {"neighbours", "adaptive=1: samples each pixel's Gaussian reconstruction weighs (default 8)"},
+    {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25)"},
+    {"grid", "adaptive=1: the estimator's grid spacing, px (default 4)"},
+    {"ns", "adaptive=1: most image samples per square pixel, N_s (default 4)"},
+    {"nl", "adaptive=1: most lens rays per image sample, N_l (default 2500)"},
+    {"tolerance", "a point sample's depth half-thickness relative to its depth (default ½·tan 75° / f_px)"},
+    {"seed", "the sample patterns' seed (default 0)"},
+    {"z", "depth channel of a flat input (default Z, else depth.Z)"},
+};
+
+bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std::string& why)
+{
+    int adaptive = 0, seed = 0;
+    options.samples.depthChannel = m.get("z");
+    options.frequency.samples = options.samples;
+    const bool ok = m.getInt("adaptive", adaptive, &why) && m.getInt("spp", options.spp, &why)
+                    && m.getNumber("quality", options.frequency.quality, &why)
+                    && m.getInt("neighbours", options.neighbours, &why)
+                    && m.getNumber("mindensity", options.minDensity, &why)
+                    && m.getInt("grid", options.frequency.grid_px, &why)
+                    && m.getNumber("ns", options.frequency.maxImageDensity, &why)
+                    && m.getInt("nl", options.frequency.maxLensSamples, &why)
+                    && m.getNumber("tolerance", options.depthTolerance, &why) && m.getInt("seed", seed, &why);
+    options.adaptive = adaptive != 0;
+    options.seed = uint32_t(seed);
+    return ok;
+}
+
+bool runRefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
+{
+    focus::StackImage* top = s.top("--refocus");
+    if (!top)
+        return false;
+    focus::Lens lens = s.lens;
+    std::string why;
+    if (!s.lensGiven && !focus::lensFromHeader(top->buf->spec(), lens, &why))
+        return s.fail("--refocus needs --lens:focal=…:fstop=…:focus=… or a lens in the header of " + top->name
+                      + " (" + why + ")");
+    focus::RefocusOptions options;
+    focus::RefocusStats stats;
+    options.stats = &stats;
+    if (!readOptions(m, options, why))
+        return s.fail("--refocus: " + why);
+    auto result = std::make_shared<OIIO::ImageBuf>();
+    if (!focus::refocus(*result, *top->buf, lens, options, {}, s.nthreads))
+        return s.fail("--refocus " + top->name + ": " + result->geterror());
+    s.info(OIIO::Strutil::fmt::format("refocus: {} image samples, {} lens rays, {:.3f} s", stats.image_samples,
+                                      stats.lens_rays, stats.seconds));
+    if (s.stats)
+        s.out << nlohmann::json{{"command", "--refocus"},
+                                {"adaptive", options.adaptive},
+                                {"image_samples", stats.image_samples},
+                                {"lens_rays", stats.lens_rays},
+                                {"seconds", stats.seconds}}
+                     .dump()
+              << "\n";
+    top->buf = std::move(result);
+    top->name = "refocus(" + top->name + ")";
+    return true;
+}
+
+focus::CommandRegistrar refocusCommand{focus::Command{
+    "--refocus", "", 0,
+    "Refocus the top image (deep, or flat with depth) by marching thin-lens rays through it, through --lens or "
+    "the lens in its header",
+    kRefocusModifiers, runRefocus}};
+
+}  // namespace

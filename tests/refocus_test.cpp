@@ -1,0 +1,198 @@
+// refocus(): thin-lens rays marched through deep images, uniform and adaptive (Soler et al. 2009 §3.4), against
+// OIIO's flatten, the renderer's thin-lens ground truth and --defocus.
+#include "focus/refocus.h"
+#include "focus/defocus.h"
+#include "focus/render.h"
+
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "defocus_helpers.h"
+#include "test_support.h"
+
+using focus::test::bandMeanSquare;
+using focus::test::loadSample;
+using focus::test::sceneLens;
+using focus::test::silhouetteBand;
+
+namespace {
+
+/// 3×3 rays per pixel, every surface kept in deep renders (what refocus can see behind silhouettes).
+focus::DeepOptions renderOptions(int width, int height)
+{
+    focus::DeepOptions options;
+    options.width = width;
+    options.height = height;
+    options.supersample = 3;
+    options.hits = focus::DeepHits::All;
+    return options;
+}
+
+OIIO::ImageBuf deepRender(const focus::Scene& scene, int width, int height)
+{
+    OIIO::ImageBuf deep;
+    EXPECT_TRUE(focus::renderDeep(deep, scene, renderOptions(width, height))) << deep.geterror();
+    return deep;
+}
+
+OIIO::ImageBuf refocused(const OIIO::ImageBuf& deep, const focus::Lens& lens, focus::RefocusOptions options,
+                         focus::RefocusStats* stats = nullptr, int nthreads = 0)
+{
+    options.stats = stats;
+    OIIO::ImageBuf out;
+    EXPECT_TRUE(focus::refocus(out, deep, lens, options, {}, nthreads)) << out.geterror();
+    return out;
+}
+
+focus::RefocusOptions uniform(int spp)
+{
+    focus::RefocusOptions options;
+    options.spp = spp;
+    return options;
+}
+
+focus::RefocusOptions adaptive(double quality)
+{
+    focus::RefocusOptions options;
+    options.adaptive = true;
+    options.frequency.quality = quality;
+    return options;
+}
+
+/// RMS difference of R, G, B over the whole image.
+double rmse(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
+{
+    return std::sqrt(bandMeanSquare(a, b, std::vector<bool>(size_t(b.spec().width) * b.spec().height, true)));
+}
+
+/// The largest difference of channels R, G, B, A of a and b.
+float largestDifference(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
+{
+    float worst = 0.0f;
+    for (const char* channel : {"R", "G", "B", "A"}) {
+        const int ca = a.spec().channelindex(channel), cb = b.spec().channelindex(channel);
+        EXPECT_GE(ca, 0) << channel;
+        EXPECT_GE(cb, 0) << channel;
+        for (int y = b.ybegin(); y < b.yend(); ++y)
+            for (int x = b.xbegin(); x < b.xend(); ++x)
+                worst = std::max(worst, std::abs(a.getchannel(x, y, 0, ca) - b.getchannel(x, y, 0, cb)));
+    }
+    return worst;
+}
+
+TEST(Refocus, ATinyApertureGivesTheFlattenedDeepImage)
+{
+    // Points and volumes, overlapping and not, some half transparent; and a rendered deep image.
+    using focus::test::DeepValues;
+    const OIIO::ImageBuf handMade = focus::test::makeDeep(12, 9, [](int x, int y) {
+        std::vector<DeepValues> list;
+        if ((x + y) % 3 != 0)
+            list.push_back({0.3f, 0.1f, 0.05f, 0.5f, 1.0f + 0.05f * x, 1.0f + 0.05f * x});
+        if (y % 2 == 0)
+            list.push_back({0.1f, 0.2f, 0.1f, 0.4f, 1.2f, 2.5f + 0.1f * y});
+        list.push_back({0.2f, 0.6f, 0.9f, 1.0f, 3.0f + 0.1f * y, 3.0f + 0.1f * y});
+        return list;
+    });
+    focus::Lens lens = focus::test::smallFilmLens();
+    lens.fNumber = 1e9;
+    // A messy deep image means what its tidy form does (OpenEXR's rules), which is what flatten composites.
+    OIIO::ImageBuf tidy;
+    ASSERT_TRUE(focus::toDeepSamples(tidy, handMade, lens, {})) << tidy.geterror();
+    float worst = largestDifference(refocused(handMade, lens, uniform(4)), OIIO::ImageBufAlgo::flatten(tidy));
+    std::cout << "[ refocus ] tiny aperture, hand-made deep: largest difference from flatten " << worst << "\n";
+    EXPECT_LT(worst, 1e-5f);
+
+    const focus::Scene scene = loadSample("edges.json");
+    const OIIO::ImageBuf deep = deepRender(scene, 48, 32);
+    worst = largestDifference(refocused(deep, sceneLens(scene, 1e9, 1.0), uniform(4)),
+                              OIIO::ImageBufAlgo::flatten(deep));
+    std::cout << "[ refocus ] tiny aperture, edges.json deep: largest difference from flatten " << worst << "\n";
+    EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(Refocus, ALargeApertureMatchesTheThinLensRenderBetterThanDefocusAtSilhouettes)
+{
+    const focus::Scene scene = loadSample("edges.json");
+    const int width = 96, height = 64;
+    const OIIO::ImageBuf deep = deepRender(scene, width, height);
+    OIIO::ImageBuf pinhole;
+    ASSERT_TRUE(focus::renderPinhole(pinhole, scene, renderOptions(width, height))) << pinhole.geterror();
+    // f/1.4 focused on the background: the bars blur over it, and the deep image holds what they hide.
+    const focus::Lens lens = sceneLens(scene, 1.4, 3.0);
+    focus::ThinLensOptions tl;
+    tl.width = width, tl.height = height, tl.samplesPerPixel = 1024, tl.seed = 7;
+    OIIO::ImageBuf truth;
+    ASSERT_TRUE(focus::renderThinLens(truth, scene, lens, tl)) << truth.geterror();
+    focus::DefocusOptions dopt;
+    focus::DefocusStats dstats;
+    dopt.stats = &dstats;
+    OIIO::ImageBuf defocused;
+    ASSERT_TRUE(focus::defocus(defocused, deep, lens, dopt)) << defocused.geterror();
+    const OIIO::ImageBuf ours = refocused(deep, lens, uniform(256));
+    const int radius_px = int(std::ceil(dstats.maxCocDiameter_px / 2)) + 1;
+    const std::vector<bool> band = silhouetteBand(pinhole, radius_px);
+    const double refocusRmse = std::sqrt(bandMeanSquare(ours, truth, band));
+    const double defocusRmse = std::sqrt(bandMeanSquare(defocused, truth, band));
+    std::cout << "[ refocus ] edges 96x64 f/1.4 focus 3 m, " << radius_px
+              << " px silhouette band, RMSE against the thin-lens render: refocus spp=256 " << refocusRmse
+              << ", defocus (layered, deep hits=all) " << defocusRmse << "\n";
+    EXPECT_LT(refocusRmse, defocusRmse);
+}
+
+TEST(Refocus, AdaptiveReachesTheUniformErrorWithFewerLensRays)
+{
+    // §3.4's case: a smooth background in focus (few image samples, one lens ray each) behind a bright square
+    // blurred over it (many lens rays along its blurred edges only); uniform sampling pays the edges' rate
+    // everywhere.
+    const focus::Lens lens = focus::test::smallFilmLens();
+    const float nearZ = float(focus::test::depthForCocRadius(lens, -4.0, 64)), focusZ = 2.0f;
+    const OIIO::ImageBuf deep = focus::test::makeDeep(64, 64, [&](int x, int y) {
+        std::vector<focus::test::DeepValues> list;
+        if (x >= 24 && x < 40 && y >= 24 && y < 40)
+            list.push_back({1.0f, 0.9f, 0.8f, 1.0f, nearZ, nearZ});
+        list.push_back({0.2f + 0.5f * x / 64, 0.2f + 0.5f * y / 64, 0.4f, 1.0f, focusZ, focusZ});
+        return list;
+    });
+    const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
+    focus::RefocusStats a, u;
+    const double adaptiveRmse = rmse(refocused(deep, lens, adaptive(100.0), &a), reference);
+    const double uniformRmse = rmse(refocused(deep, lens, uniform(8), &u), reference);
+    std::cout << "[ refocus ] blurred square over a focused gradient, RMSE against uniform spp=1024: adaptive k=100 "
+              << adaptiveRmse << " with " << a.lens_rays << " lens rays (" << a.image_samples
+              << " image samples), uniform spp=8 " << uniformRmse << " with " << u.lens_rays << "\n";
+    EXPECT_LE(adaptiveRmse, uniformRmse);
+    EXPECT_LT(a.lens_rays, u.lens_rays);
+}
+
+TEST(Refocus, TheResultDoesNotDependOnTheThreadCount)
+{
+    const focus::Scene scene = loadSample("edges.json");
+    const OIIO::ImageBuf deep = deepRender(scene, 48, 32);
+    const focus::Lens lens = sceneLens(scene, 2.0, 1.0);
+    for (const focus::RefocusOptions& options : {uniform(16), adaptive(300.0)}) {
+        const OIIO::ImageBuf one = refocused(deep, lens, options, nullptr, 1);
+        const OIIO::ImageBuf two = refocused(deep, lens, options, nullptr, 2);
+        const auto result = OIIO::ImageBufAlgo::compare(one, two, 0.0f, 0.0f);
+        EXPECT_EQ(result.maxerror, 0.0) << (options.adaptive ? "adaptive" : "uniform");
+    }
+}
+
+TEST(Refocus, BadOptionsAreRefused)
+{
+    const OIIO::ImageBuf deep = focus::test::makeDeep(4, 4, [](int, int) {
+        return std::vector<focus::test::DeepValues>{{0.5f, 0.5f, 0.5f, 1.0f, 2.0f, 2.0f}};
+    });
+    OIIO::ImageBuf out;
+    EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), uniform(0)));
+    EXPECT_NE(out.geterror().find("spp"), std::string::npos);
+    focus::RefocusOptions options = adaptive(1000.0);
+    options.neighbours = 0;
+    EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), options));
+    EXPECT_NE(out.geterror().find("neighbours"), std::string::npos);
+}
+
+}  // namespace
