@@ -57,6 +57,7 @@ std::optional<DefocusMethod> parseDefocusMethod(const std::string& name)
 {
     if (name == "layered") return DefocusMethod::Layered;
     if (name == "potmesil") return DefocusMethod::Potmesil;
+    if (name == "fft") return DefocusMethod::Fft;
     return std::nullopt;
 }
 
@@ -72,7 +73,7 @@ bool checkRequest(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOpti
     if (!src.initialized())
         *error = "no input image";
     else if (src.deep() && potmesil)
-        *error = "the input is a deep image; method=potmesil needs a flat one (method=layered takes both)";
+        *error = "the input is a deep image; method=potmesil needs a flat one (method=layered or fft takes both)";
     else if (!lensProblem.empty())
         *error = "lens: " + lensProblem;
     else if (options.supersample < 1)
@@ -86,9 +87,11 @@ bool checkRequest(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOpti
     else if (!std::all_of(options.channelWavelengths_nm.begin(), options.channelWavelengths_nm.end(), positiveFinite))
         *error = "per-channel wavelengths must be positive numbers of nm";
     else if (potmesil && (options.cocChannel || options.focusMatte))
-        *error = "the coc and focus-matte outputs come with method=layered";
+        *error = "the coc and focus-matte outputs come with method=layered or fft";
     else if (!positiveFinite(options.slabWidth_px) || !positiveFinite(options.slabRelativeWidth))
         *error = "the slab widths must be positive numbers";
+    else if (options.fftMergedLevels < 0)
+        *error = "the merged table levels of method=fft must not be negative";
     else
         *error = validateDepthInterpretation(options.depth);
     return error->empty();
@@ -165,7 +168,7 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
         dst.errorfmt("{}", error);
         return false;
     }
-    if (options.method == DefocusMethod::Layered)
+    if (options.method != DefocusMethod::Potmesil)
         return detail::defocusLayered(dst, src, lens, options, roi, nthreads);
     if (options.depth.isIdentity())
         return defocusPotmesil(dst, src, lens, options, roi, nthreads);

@@ -18,17 +18,24 @@
 namespace focus {
 
 enum class DefocusMethod {
-    /// Samples sorted into slabs of similar circle of confusion; each slab spreads flux-preserving and the slabs
-    /// composite front to back with `over`. Deep and flat input; where the input lacks the surfaces a blur
+    /// Samples sorted into slabs of similar circle of confusion; each slab spreads flux-preserving (every sample
+    /// scattered with its table: the reference, its cost grows with the circles' area) and the slabs composite
+    /// front to back with `over`. Deep and flat input; where the input lacks the surfaces a blur
     /// uncovers (flat images, deep renders that stop at the first opaque surface), they are in-filled from
     /// neighbouring pixels of the same slab: an estimate.
     Layered,
     /// Eq. 22: Σ h·f / Σ h per pixel, every sample of a flat image. Exact for a single depth plane; at
     /// silhouettes a blurred foreground stays hard-edged and a blurred background bleeds over a sharp one.
     Potmesil,
+    /// Layered's slabs, fragments and compositing, but within each slab the fragments that spread wide are
+    /// convolved with their PSF tables in the frequency domain, tile by tile (Potmesil & Chakravarty §5), so the
+    /// cost barely grows with the circles of confusion. Fragments of one slab whose tables are at most
+    /// fftMergedLevels ladder steps apart share one table; otherwise equal to Layered up to float rounding.
+    /// The default: within 1e-3 RMSE (over the mean) of Layered on the bench and test frames.
+    Fft,
 };
 
-/// "layered", "potmesil"; nullopt otherwise.
+/// "layered", "potmesil", "fft"; nullopt otherwise.
 std::optional<DefocusMethod> parseDefocusMethod(const std::string& name);
 
 struct DefocusStats {
@@ -48,10 +55,11 @@ struct DefocusStats {
     double sampleSeconds = 0.0;           ///< reading the input into tidy deep samples
     double fragmentSeconds = 0.0;         ///< sorting the samples into slabs
     double inFillSeconds = 0.0;
+    int fftKernels = 0;                   ///< Fft only: (slab, table) pairs convolved in the frequency domain
 };
 
 struct DefocusOptions {
-    DefocusMethod method = DefocusMethod::Layered;
+    DefocusMethod method = DefocusMethod::Fft;
     PsfParams psf;
     /// The tables' ladder and interpolation; defocus() sets subpixelPhases to `supersample` and nthreads to its own.
     PsfBankOptions bank;
@@ -64,10 +72,17 @@ struct DefocusOptions {
     std::string depthChannel;
     /// How the input stores depth (flat and deep); the processors see planar depth in the lens's units.
     DepthInterpretation depth;
-    /// Layered only: the slabs' width in CoC radius near focus (px), and relative to the radius far from it.
+    /// Layered and Fft: the slabs' width in CoC radius near focus (px), and relative to the radius far from it.
     double slabWidth_px = 1.0;
     double slabRelativeWidth = 0.125;
-    /// Layered only: estimate what the input lacks from neighbouring pixels (false: leave it empty): surfaces
+    /// Fft only: within a slab, fragments whose tables are at most this many ladder steps apart share the
+    /// middle table, so each spreads with a table within fftMergedLevels·ε of its own in L1 (ε: the bank's
+    /// maxNeighbourDifference) and within a factor (1 + ε/4)^fftMergedLevels of its CoC radius. 0 (the
+    /// default) = every fragment its own table, as Layered: more convolutions where depth varies continuously,
+    /// but never more costly than the scatter (each table takes the cheaper way); 1 already exceeds 1e-3 RMSE
+    /// against Layered on the bench's blades frame at 64 px.
+    int fftMergedLevels = 0;
+    /// Layered and Fft: estimate what the input lacks from neighbouring pixels (false: leave it empty): surfaces
     /// hidden behind opaque samples and outside the frame, and, for flat input, the far side of anti-aliased
     /// edge pixels (split into a partial near sample over the far one).
     bool inFill = true;
@@ -105,6 +120,8 @@ double sampleCocRadius_px(const Lens& lens, double sceneDepth, int inputWidth_px
 /// pinhole samples (each output pixel takes the sample nearest its centre, the lower-left one of the central four
 /// when supersample is even). Samples whose depth is not a positive finite number spread nothing. A pixel no
 /// sample reaches is 0. The output covers src's data window.
+///
+/// Fft: Layered's result, each slab's wide tables applied by convolution (see DefocusMethod::Fft).
 ///
 /// Layered (flat or deep src): src becomes tidy deep samples (toDeepSamples; a flat pixel is one sample, a flat
 /// image without alpha is opaque); each sample belongs to the slab of its CoC radius and spreads there, weighted

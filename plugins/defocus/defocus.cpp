@@ -1,6 +1,7 @@
 // --defocus replaces the top image (flat with depth, or deep) with its refocusing through the session's lens, or
 // the lens its header describes (Potmesil & Chakravarty §3.2): every sample spread with the PSF of its circle
-// of confusion, then the depth slabs composited with `over` (method=layered) or normalised per pixel (eq. 22,
+// of confusion, then the depth slabs composited with `over` (method=fft, the default, convolves each slab in
+// the frequency domain, §5; method=layered scatters every sample) or normalised per pixel (eq. 22,
 // method=potmesil).
 #include "focus/camera.h"
 #include "focus/command.h"
@@ -17,7 +18,9 @@
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
-    {"method", "layered (default: depth slabs composited with over; flat or deep input) or potmesil (eq. 22, flat)"},
+    {"method", "fft (default: depth slabs composited with over, each convolved in the frequency domain, so the "
+               "cost barely grows with the blur; flat or deep input), layered (the same, every sample scattered: "
+               "the reference) or potmesil (eq. 22, flat)"},
     {"psf", "point-spread function: lommel, airy, disc (default), gaussian, blades or image"},
     {"wavelength", "lommel: wavelength, nm (default 550)"},
     {"wavelengths", "lommel: R,G,B wavelengths, nm (e.g. 610,550,465): a bank and a normalisation per colour"},
@@ -33,10 +36,11 @@ const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
     {"far", "depthmode=normalized: the depth of 1"},
     {"units", "unit of the stored depth: mm, cm, m, in, ft (default: the lens's units)"},
     {"zpremult", "1 = the flat depth channel is premultiplied by alpha (divided by A before use)"},
-    {"coc", "layered: 1 = add a channel coc, the signed CoC diameter (px) of what each pixel shows"},
-    {"matte", "layered: 1 = add a channel focus, the pixel's coverage by surfaces within the depth of field"},
-    {"slab", "layered: slab width in CoC radius near focus, px (default 1; far from it 1/8 of the radius)"},
-    {"infill", "layered: 1 = estimate hidden surfaces from neighbouring pixels (default), 0 = leave them empty"},
+    {"coc", "layered, fft: 1 = add a channel coc, the signed CoC diameter (px) of what each pixel shows"},
+    {"matte", "layered, fft: 1 = add a channel focus, the pixel's coverage by surfaces within the depth of field"},
+    {"slab", "layered, fft: slab width in CoC radius near focus, px (default 1; far from it 1/8 of the radius)"},
+    {"fftmerge", "fft: tables at most this many ladder steps apart share one within a slab (default 0: exact)"},
+    {"infill", "layered, fft: 1 = estimate hidden surfaces from neighbouring pixels (default), 0 = leave them empty"},
     {"interp", "between PSF tables: nearest (default, as the paper) or linear"},
     {"tolerance", "largest L1 difference between neighbouring PSF tables, in (0, 2] (default 0.02)"},
     {"normalize", "potmesil: 1 = divide by the summed weights (eq. 22, default); 0 = keep the flux"},
@@ -174,7 +178,8 @@ bool readDepthInterpretation(const focus::Modifiers& m, focus::DepthInterpretati
 
 bool readMethodOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
 {
-    return readChoice(m, "method", focus::parseDefocusMethod, "layered or potmesil", options.method, why)
+    return readChoice(m, "method", focus::parseDefocusMethod, "fft, layered or potmesil", options.method, why)
+           && readInt(m, "fftmerge", options.fftMergedLevels, 0, why)
            && readFlag(m, "coc", options.cocChannel, why) && readFlag(m, "matte", options.focusMatte, why)
            && readFlag(m, "infill", options.inFill, why)
            && readNumber(m, "slab", options.slabWidth_px, positive, "be a positive number of px", why);
@@ -201,11 +206,13 @@ std::string describe(const focus::DefocusOptions& options, const focus::DefocusS
         "bank {:.1f} ms, scatter {:.1f} ms",
         stats.samples, stats.skippedSamples, stats.maxCocDiameter_px, stats.bankLevels, stats.maxNeighbourDifference,
         stats.bankBytes / 1024.0, stats.bankSeconds * 1e3, stats.scatterSeconds * 1e3);
-    if (options.method == focus::DefocusMethod::Layered)
+    if (options.method != focus::DefocusMethod::Potmesil)
         line += OIIO::Strutil::fmt::format(
             "; layered: {} slabs, {} fragments + {} in-filled; samples {:.1f} ms, slabs {:.1f} ms, in-fill {:.1f} ms",
             stats.slabs, stats.fragments, stats.filledFragments, stats.sampleSeconds * 1e3,
             stats.fragmentSeconds * 1e3, stats.inFillSeconds * 1e3);
+    if (options.method == focus::DefocusMethod::Fft)
+        line += OIIO::Strutil::fmt::format("; fft: {} slab tables convolved", stats.fftKernels);
     return line;
 }
 

@@ -27,9 +27,6 @@ void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>&
     }, OIIO::paropt(nthreads));
 }
 
-namespace {
-
-/// Per fragment channel, its plane in a band (the groups' layout without denominators).
 std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, int channels)
 {
     std::vector<int> plane(size_t(channels), -1);
@@ -39,31 +36,24 @@ std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const
     return plane;
 }
 
+namespace {
+
 /// One slab's fragments that reach the band, spread in the slab's row-major order.
 void spreadSlab(const LayerJob& job, const GroupLayout& layout, const SlabFragments& slab, Band& band)
 {
-    const FragmentField& f = *job.field;
-    const int s = f.supersample, reach = slab.maxTableRadius, C = f.channels.count();
+    const int C = job.field->channels.count();
     const size_t G = job.groups->size();
-    const int iy0 = std::max(f.window.ybegin, (band.y0 - reach) * s);
-    const int iy1 = std::min(f.window.yend, (band.y1 + reach) * s);
-    const int ix0 = (band.x0 - reach) * s, ix1 = (band.x1 + reach) * s;
     std::vector<float> scales(layout.widestGroup + 1);
-    for (int iy = iy0; iy < iy1; ++iy) {
-        const size_t row = size_t(iy - f.window.ybegin);
-        for (uint32_t i = slab.rowStart[row]; i < slab.rowStart[row + 1]; ++i) {
-            const int ix = slab.x[i];
-            if (ix < ix0 || ix >= ix1)
-                continue;
-            const float* values = &slab.values[size_t(i) * size_t(C)];
-            for (size_t g = 0; g < G; ++g)
-                spreadSample(*job.groups, layout, g, slab.levels[i * G + g], ix, iy, s, slab.radius_px[i] < 0.0f,
-                             values, scales.data(), band);
-        }
-    }
+    forEachFragmentNear(*job.field, slab, band, slab.maxTableRadius, [&](uint32_t i, int ix, int iy) {
+        const float* values = &slab.values[size_t(i) * size_t(C)];
+        for (size_t g = 0; g < G; ++g)
+            spreadSample(*job.groups, layout, g, slab.levels[i * G + g], ix, iy, job.field->supersample,
+                         slab.radius_px[i] < 0.0f, values, scales.data(), band);
+    });
 }
 
-/// running ← running over layer, pixel by pixel, after scaling back any alpha of the layer above 1.
+}  // namespace
+
 void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer, Band& running)
 {
     const int C = ch.count();
@@ -106,8 +96,6 @@ void writeBand(const LayerJob& job, const std::vector<int>& plane, const Band& r
             }
         }
 }
-
-}  // namespace
 
 void compositeLayers(const LayerJob& job)
 {

@@ -3,6 +3,7 @@
 // to back with `over`, so a defocused foreground veils what is behind it and an in-focus one hides the blur of
 // what is behind it.
 #pragma once
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -19,12 +20,40 @@ struct LayerJob {
     const FragmentField* field = nullptr;
     const std::vector<ChannelGroup>* groups = nullptr;  ///< together they hold every fragment channel once
     OIIO::ROI region;  ///< output pixels, absolute output coordinates
+    OIIO::ROI window;  ///< the whole output (region lies within it): what tiles are anchored to
     OutputPixels out;
     std::vector<int> outputChannel;  ///< per fragment channel, its channel in `out` (−1: not written)
     int unpremultiplied = -1;        ///< a fragment channel written divided by the main alpha (the coc average)
     std::function<void(float)> progress;  ///< called from the calling thread only
     int nthreads = 0;
 };
+
+/// Calls visit(i, ix, iy) for each fragment i of `slab` (input position ix, iy) whose output pixel lies within
+/// `reach` output pixels of the band's rectangle, in the slab's row-major order.
+template <class Visit>
+void forEachFragmentNear(const FragmentField& f, const SlabFragments& slab, const Band& band, int reach, Visit&& visit)
+{
+    const int s = f.supersample;
+    const int iy0 = std::max(f.window.ybegin, (band.y0 - reach) * s);
+    const int iy1 = std::min(f.window.yend, (band.y1 + reach) * s);
+    const int ix0 = (band.x0 - reach) * s, ix1 = (band.x1 + reach) * s;
+    for (int iy = iy0; iy < iy1; ++iy) {
+        const size_t row = size_t(iy - f.window.ybegin);
+        const auto begin = slab.x.begin() + slab.rowStart[row], end = slab.x.begin() + slab.rowStart[row + 1];
+        for (auto it = std::lower_bound(begin, end, ix0); it != end && *it < ix1; ++it)
+            visit(uint32_t(it - slab.x.begin()), *it, iy);
+    }
+}
+
+/// Per fragment channel, its plane in a band laid out as GroupLayout(groups, false).
+std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, int channels);
+
+/// running ← running over layer, pixel by pixel over the layer's rectangle, after scaling back any alpha of the
+/// layer above 1. Both bands have the planes `plane` names.
+void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer, Band& running);
+
+/// The composited band's pixels into job.out, by job.outputChannel.
+void writeBand(const LayerJob& job, const std::vector<int>& plane, const Band& running);
 
 /// job.out ← the slabs composited front to back, each spread layer L going under what is in front of it:
 /// C ← C + (1 − A_C)·L per channel, with each channel's own alpha (AR for R when there is one). A layer whose

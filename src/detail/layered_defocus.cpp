@@ -10,6 +10,7 @@
 #include "detail/channel_groups.h"
 #include "detail/defocus_setup.h"
 #include "detail/edge_split.h"
+#include "detail/fft_layers.h"
 #include "detail/fragments.h"
 #include "detail/infill.h"
 #include "detail/layer_composite.h"
@@ -165,6 +166,7 @@ public:
         const FragmentSettings settings{&coc_, &slabs_, channels_, dof.near_mm / unit_mm, dof.far_mm / unit_mm,
                                         int(std::ceil(radii_.max_px * s)) + s, s};
         buildFragments(samples_, settings, field_, nthreads_);
+        samples_.clear();  // the fragments hold all of it now: free the samples before the in-fill grows them
         stats_.fragmentSeconds = timer_.lap();
         if (options_.inFill)
             inFill(field_, nthreads_);
@@ -184,6 +186,7 @@ public:
         job.field = &field_;
         job.groups = &banks_.groups;
         job.region = outputRegion(roi, outSpec_.roi(), outSpec_);
+        job.window = outSpec_.roi();
         job.outputChannel = outputChannel_;
         job.unpremultiplied = channels_.coc ? channels_.colour : -1;
         job.progress = options_.progress;
@@ -192,7 +195,10 @@ public:
         if (!prepareDestination(dst, outSpec_, job.region))
             return false;
         job.out = outputPixels(dst, job.region, src_.deep() ? nullptr : src_.localpixels(), staging);
-        compositeLayers(job);
+        if (options_.method == DefocusMethod::Fft)
+            stats_.fftKernels = compositeLayersFft(job, options_.fftMergedLevels);
+        else
+            compositeLayers(job);
         if (!src_.deep() && !passThroughFlatData(src_, options_, job.region, job.out, &error))
             return false;
         if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))

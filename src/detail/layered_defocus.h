@@ -8,7 +8,7 @@
 
 namespace focus::detail {
 
-/// defocus() with options.method == Layered, after its checks of the request.
+/// defocus() with options.method Layered or Fft, after its checks of the request.
 bool defocusLayered(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
                     OIIO::ROI roi, int nthreads);
 

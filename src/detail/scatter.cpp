@@ -9,8 +9,14 @@
 namespace focus::detail {
 
 Band::Band(const OIIO::ROI& region, int band, int planes, std::vector<float>& storage)
-    : x0(region.xbegin), x1(region.xend), y0(region.ybegin + band * kBandRows),
-      y1(std::min(region.yend, y0 + kBandRows)), planeStride_(size_t(y1 - y0) * size_t(x1 - x0))
+    : Band(OIIO::ROI(region.xbegin, region.xend, region.ybegin + band * kBandRows,
+                     std::min(region.yend, region.ybegin + (band + 1) * kBandRows)),
+           planes, storage)
+{
+}
+
+Band::Band(const OIIO::ROI& tile, int planes, std::vector<float>& storage)
+    : x0(tile.xbegin), x1(tile.xend), y0(tile.ybegin), y1(tile.yend), planeStride_(size_t(tile.width()) * tile.height())
 {
     storage.assign(planeStride_ * size_t(planes), 0.0f);
     data_ = storage.data();
@@ -27,17 +33,14 @@ GroupLayout::GroupLayout(const std::vector<ChannelGroup>& groups, bool withDenom
     }
 }
 
-namespace {
-
-/// The table a sample at input (x, y) spreads with at `level`: its sub-pixel phase's, or, rotated (in front of
-/// focus, kernel without point symmetry), the mirrored phase's, which spreadTable reads reversed:
-/// T'_o(d) = T_{−o}(−d).
 const PsfTable& sampleTable(const PsfBank& bank, int level, int x, int y, bool rotated)
 {
     const int P = bank.subpixelPhases();
     const int phaseX = x - floorDiv(x, P) * P, phaseY = y - floorDiv(y, P) * P;
     return rotated ? bank.table(level, P - 1 - phaseX, P - 1 - phaseY) : bank.table(level, phaseX, phaseY);
 }
+
+namespace {
 
 template <bool Reversed>
 void addScaledRow(float* acc, const float* row, int n, float scale)
@@ -73,22 +76,26 @@ void spreadTable(const PsfTable& t, bool reversed, int jx, int jy, const float* 
 
 }  // namespace
 
-void spreadSample(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, const SampleLevel& at,
-                  int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band)
+void spreadLevel(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, int level,
+                 float weight, int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band)
 {
     const ChannelGroup& group = groups[g];
     const bool rotated = inFront && layout.rotatesInFront[g];
     const int planes = int(group.channels.size()) + (layout.withDenominator ? 1 : 0);
+    for (size_t c = 0; c < group.channels.size(); ++c)
+        scales[c] = weight * values[group.channels[c]];
+    scales[group.channels.size()] = weight;  // the denominator's h
+    const PsfTable& t = sampleTable(*group.bank, level, ix, iy, rotated);
+    spreadTable(t, rotated, floorDiv(ix, s), floorDiv(iy, s), scales, planes, layout.firstPlane[g], band);
+}
+
+void spreadSample(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, const SampleLevel& at,
+                  int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band)
+{
     const float weights[2] = {1.0f - at.upperWeight, at.upperWeight};
-    for (int e = 0; e < 2; ++e) {
-        if (weights[e] == 0.0f)
-            continue;
-        for (size_t c = 0; c < group.channels.size(); ++c)
-            scales[c] = weights[e] * values[group.channels[c]];
-        scales[group.channels.size()] = weights[e];  // the denominator's h
-        const PsfTable& t = sampleTable(*group.bank, at.level + e, ix, iy, rotated);
-        spreadTable(t, rotated, floorDiv(ix, s), floorDiv(iy, s), scales, planes, layout.firstPlane[g], band);
-    }
+    for (int e = 0; e < 2; ++e)
+        if (weights[e] != 0.0f)
+            spreadLevel(groups, layout, g, at.level + e, weights[e], ix, iy, s, inFront, values, scales, band);
 }
 
 namespace {

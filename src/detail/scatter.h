@@ -73,6 +73,8 @@ void forEachBand(const OIIO::ROI& region, int nthreads, const std::function<void
 class Band {
 public:
     Band(const OIIO::ROI& region, int band, int planes, std::vector<float>& storage);
+    /// The planes over an arbitrary rectangle of output pixels (a tile), zeroed likewise.
+    Band(const OIIO::ROI& tile, int planes, std::vector<float>& storage);
 
     float* at(int plane, int x, int y) const
     {
@@ -97,6 +99,16 @@ struct GroupLayout {
 
     GroupLayout(const std::vector<ChannelGroup>& groups, bool withDenominator);
 };
+
+/// The table a sample at input (x, y) spreads with at `level`: its sub-pixel phase's, or, rotated (in front of
+/// focus, kernel without point symmetry), the mirrored phase's, which the spread reads reversed:
+/// T'_o(d) = T_{−o}(−d).
+const PsfTable& sampleTable(const PsfBank& bank, int level, int x, int y, bool rotated);
+
+/// One table of one sample in group g: the table of `level` times `weight` · values into the group's channel
+/// planes and, with a denominator, `weight` · table into its Σh plane. Arguments as for spreadSample.
+void spreadLevel(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, size_t g, int level,
+                 float weight, int ix, int iy, int s, bool inFront, const float* values, float* scales, Band& band);
 
 /// One sample's terms of eq. 22 in group g: table · value into the group's channel planes and, with a
 /// denominator, the table itself into its Σh plane. (ix, iy) is the sample's input position, s input samples

@@ -1,0 +1,41 @@
+// A mixed-radix complex FFT in float for the fast layered defocus's per-slab convolutions (Potmesil &
+// Chakravarty §5: a slab of one circle of confusion is a convolution, cheapest in the frequency domain). Sizes
+// 2^a·3^b·5^c, so that a tile padded by a PSF's radius needs little more padding; freq_fft.h's radix-2 double
+// transform serves the small windows of the frequency estimator.
+#pragma once
+#include <vector>
+
+namespace focus::detail {
+
+/// A complex float with plain arithmetic (std::complex's product checks for NaN at every call).
+struct Cf {
+    float re = 0.0f, im = 0.0f;
+};
+
+inline Cf operator+(Cf a, Cf b) { return {a.re + b.re, a.im + b.im}; }
+inline Cf operator-(Cf a, Cf b) { return {a.re - b.re, a.im - b.im}; }
+inline Cf operator*(Cf a, Cf b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
+
+/// The smallest n ≥ atLeast whose only prime factors are 2, 3 and 5.
+int fftSize(int atLeast);
+
+/// Forward transforms of one size: data[k] ← Σ_j data[j]·e^(−2πi jk/n), unnormalised. Stockham autosort
+/// (no bit reversal), radices 4, 2, 3, 5; the twiddles are computed once per plan.
+class FftPlan {
+public:
+    /// n must be a product of 2s, 3s and 5s.
+    explicit FftPlan(int n);
+
+    int size() const { return n_; }
+    /// In place over data[0 … n); scratch holds n values.
+    void forward(Cf* data, Cf* scratch) const;
+    /// In place over an n×n row-major array (rows, then columns); scratch holds 8n values.
+    void forward2d(Cf* data, Cf* scratch) const;
+
+private:
+    int n_;
+    std::vector<int> radices_;
+    std::vector<Cf> twiddles_;  ///< per stage, e^(−2πi r k / (Ns R)) at [k R + r]
+};
+
+}  // namespace focus::detail
