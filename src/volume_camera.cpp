@@ -86,20 +86,4 @@ bool cameraFromSpec(const OIIO::ImageSpec& spec, VolumeCamera& camera, std::stri
     return false;
 }
 
-bool readCamera(const std::string& path, VolumeCamera& camera, std::string* error)
-{
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
-    if (!in) {
-        *error = OIIO::Strutil::replace(OIIO::geterror(), "\n", " ", true);
-        return false;
-    }
-    const OIIO::ImageSpec spec = in->spec();
-    in->close();
-    std::string why;
-    if (cameraFromSpec(spec, camera, &why))
-        return true;
-    *error = path + ": " + why;
-    return false;
-}
-
 }  // namespace focus

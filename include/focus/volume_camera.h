@@ -24,7 +24,4 @@ struct VolumeCamera {
 /// hold (scale or shear in worldToCamera, an off-centre screen window, non-square pixels).
 bool cameraFromSpec(const OIIO::ImageSpec& spec, VolumeCamera& camera, std::string* error);
 
-/// cameraFromSpec of the header of the image file `path` (its pixels are not read). *error starts "PATH: ".
-bool readCamera(const std::string& path, VolumeCamera& camera, std::string* error);
-
 }  // namespace focus

@@ -5,9 +5,9 @@
 // --lens's and are checked as --lens checks them.
 #include "focus/camera.h"
 #include "focus/command.h"
+#include "focus/image_io.h"
 #include "focus/volume_camera.h"
 
-#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
 #include <cstdio>
@@ -67,10 +67,11 @@ bool headerSpec(Session& s, const Modifiers& m, std::optional<OIIO::ImageSpec>& 
 {
     if (m.has("from")) {
         name = m.get("from");
-        auto in = OIIO::ImageInput::open(name);
-        if (!in)
-            return s.fail("--camera: " + name + ": " + OIIO::geterror());
-        spec = in->spec();
+        OIIO::ImageSpec fromSpec;
+        std::string why;
+        if (!focus::checkImageFile(name, 0, s.maxMemory_bytes, &why, &fromSpec))  // damaged headers refused first
+            return s.fail("--camera: " + why);
+        spec = fromSpec;
         return true;
     }
     if (!s.stack.empty()) {

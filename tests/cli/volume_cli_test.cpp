@@ -127,6 +127,8 @@ TEST(VolumeCli, MistakesAreOneLineErrors)
         {{camera, "--vdbdeep:file=" + dir + "/none.vdb"}, "none.vdb"},
         {{camera, "--vdbdeep:file=" + sample("puff.vdb") + ":maxalpha=1"}, "between 0 and 1"},
         {{"--camera:from=" + dir + "/none.exr"}, "none.exr"},
+        {{"--camera:from=" + std::string(FOCUS_SOURCE_DIR) + "/tests/data/fuzz_oversized_string_attribute.exr"},
+         "fuzz_oversized_string_attribute.exr: damaged OpenEXR file"},
         {{"--camera:eye=0,0,1:target=0,0,1"}, "target="},
         {{"--camera:res=12"}, "WIDTHxHEIGHT"},
         {{"--makefog:shape=cone", dir + "/x.vdb"}, "shape=cone"},
