@@ -1,4 +1,5 @@
 // §4.1's measurement of image bandwidth: the 98th percentile of a windowed FFT around each pixel (Fig. 6).
+#include "detail/parallel.h"
 #include "focus/frequency.h"
 
 #include <OpenImageIO/parallel.h>
@@ -53,7 +54,7 @@ bool measureBandwidth(OIIO::ImageBuf& dst, const OIIO::ImageBuf& render, const O
             const float xi = float(detail::powerPercentile(s, 0.98));
             out.setpixel(x, int(y), &xi, 1);
         }
-    }, OIIO::paropt(nthreads));
+    }, detail::parallelItems(nthreads));
     dst = std::move(out);
     return true;
 }

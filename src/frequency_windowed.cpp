@@ -1,4 +1,5 @@
 // The grid's predicted image spectra pooled under the measurement's window (Soler et al. 2009 §4.1, Fig. 6).
+#include "detail/parallel.h"
 #include "focus/frequency.h"
 
 #include <OpenImageIO/parallel.h>
@@ -70,7 +71,7 @@ bool predictWindowedBandwidth(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, co
             const float xi = float(detail::powerPercentile(pooled, 0.98));
             out.setpixel(data.xbegin + x, data.ybegin + int(y), &xi, 1);
         }
-    }, OIIO::paropt(nthreads));
+    }, detail::parallelItems(nthreads));
     dst = std::move(out);
     return true;
 }

@@ -1,5 +1,6 @@
 // refocus(): thin-lens rays marched through a deep image, sampled uniformly (the baseline) or adaptively
 // (Soler et al. 2009 §3.4, in refocus_adaptive.cpp).
+#include "detail/parallel.h"
 #include "focus/refocus.h"
 
 #include <OpenImageIO/parallel.h>
@@ -49,7 +50,7 @@ long long refocusUniform(OIIO::ImageBuf& out, const detail::DeepRayMarcher& marc
             for (size_t c = 0; c < nch; ++c)
                 pixel[c] = float(sum[c] / n);
         }
-    }, OIIO::paropt(nthreads));
+    }, detail::parallelItems(nthreads));
     return (long long)roi.npixels() * n;
 }
 

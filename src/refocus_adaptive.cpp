@@ -8,6 +8,7 @@
 
 #include "detail/gaussian_splat.h"
 #include "detail/importance_sampling.h"
+#include "detail/parallel.h"
 #include "detail/sampling.h"
 
 namespace focus::detail {
@@ -66,7 +67,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
             rowRays += n;
         }
         rays += rowRays;
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted.
     gaussianReconstruct(out, image.positions, values, options.neighbours, roi, nthreads);
     stats.image_samples = (long long)image.positions.size();

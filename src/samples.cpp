@@ -8,6 +8,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "detail/parallel.h"
 #include "focus/defocus.h"
 
 namespace focus {
@@ -220,7 +221,7 @@ bool toDeepSamples(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
                        pixels.data());
         for (int x = roi.xbegin; x < roi.xend; ++x)
             flatPixel(&pixels[size_t(x - roi.xbegin) * size_t(channels)], layout, decoder, x, int(y), row);
-    }, OIIO::paropt(nthreads));
+    }, detail::parallelItems(nthreads));
 
     OIIO::ImageBuf out(destinationSpec(src.spec(), layout, roi));
     OIIO::DeepData& deep = *out.deepdata();
@@ -243,7 +244,7 @@ bool toDeepSamples(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
                 std::memcpy(deep.data_ptr(first + i, 0, 0), &row.values[offset], floats * sizeof(float));
             offset += floats;
         }
-    }, OIIO::paropt(nthreads));
+    }, detail::parallelItems(nthreads));
     if (stats)
         *stats = total;
     dst = std::move(out);

@@ -9,6 +9,7 @@
 
 #include "detail/channel_groups.h"
 #include "detail/fragments.h"
+#include "detail/parallel.h"
 
 namespace focus::detail {
 
@@ -180,7 +181,7 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
         const size_t r = size_t(y - roi.ybegin);
         for (int x = roi.xbegin; x < roi.xend; ++x)
             counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] = unsigned(splitter.split(x, int(y), rows[r]));
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     const long long split = std::count(counts.begin(), counts.end(), 2u);
     OIIO::ImageBuf out(samples.spec());
     OIIO::DeepData& deep = *out.deepdata();
@@ -195,7 +196,7 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
                 std::memcpy(deep.data_ptr(pixel, 0, 0), &rows[size_t(r)][offset], floats * sizeof(float));
             offset += floats;
         }
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     samples = std::move(out);
     return split;
 }

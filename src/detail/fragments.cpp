@@ -7,6 +7,8 @@
 #include <climits>
 #include <cmath>
 
+#include "detail/parallel.h"
+
 namespace focus::detail {
 
 namespace {
@@ -144,7 +146,7 @@ void gatherSlabs(std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow
         }
         slab.rowStart.back() = uint32_t(slab.x.size());
         slab.filled.assign(slab.x.size(), 0);
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     for (const SlabFragments& slab : field.slabs)
         field.fragments += (long long)slab.size();
 }
@@ -196,7 +198,7 @@ void buildFragments(const OIIO::ImageBuf& samples, const FragmentSettings& setti
             const OIIO::DeepData& aligned = slabAlignedPixel(deep, pixel, settings, work);
             pixelFragments(aligned, pixel, x, settings, row);
         }
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     field.unknownStart.push_back(0);
     field.transmittanceStart.push_back(0);
     for (const RowFragments& row : rows) {

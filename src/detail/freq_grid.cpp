@@ -10,6 +10,7 @@
 #include "detail/freq_fft.h"
 #include "detail/freq_occluders.h"
 #include "detail/freq_samples.h"
+#include "detail/parallel.h"
 #include "detail/sampling.h"
 
 namespace focus::detail {
@@ -166,7 +167,7 @@ bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOpt
     const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px};
     OIIO::parallel_for(int64_t(0), int64_t(grid.points.size()), [&](int64_t i) {
         grid.points[size_t(i)] = analyse(grid.points[size_t(i)].x, grid.points[size_t(i)].y, occluders);
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     grid.silhouettes = (long long)occlusion.silhouettes();
     grid.occluders = occluders.load();
     return true;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/parallel.h"
+
 namespace focus::detail {
 
 namespace {
@@ -54,7 +56,7 @@ bool readVisibleSurfaces(const OIIO::ImageBuf& src, const Lens& lens, const Samp
         }
         surfaces.coc_px[size_t(pixel)] = signedCircleOfConfusion_px(
             lens, sceneToMillimetres(lens, surfaces.depth[size_t(pixel)]), spec.full_width);
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     return true;
 }
 

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <utility>
 
+#include "detail/parallel.h"
+
 namespace focus::detail {
 
 namespace {
@@ -119,7 +121,7 @@ void gaussianReconstruct(OIIO::ImageBuf& dst, const std::vector<Imath::V2d>& pos
             for (int c = 0; c < nch; ++c)
                 pixel[c] = weights > 0.0 ? float(sum[size_t(c)] / weights) : 0.0f;
         }
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
 }
 
 }  // namespace focus::detail

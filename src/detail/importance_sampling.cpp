@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "detail/parallel.h"
 #include "detail/sampling.h"
 
 namespace focus::detail {
@@ -36,7 +37,7 @@ ImageSamples drawImageSamples(const std::function<double(int, int)>& density, co
             for (int s = 0; s < count; ++s)
                 row.push_back(Imath::V2d(x, y) + correlatedMultiJitter(s, count, pattern));
         }
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     ImageSamples samples;
     for (const std::vector<Imath::V2d>& row : rows) {
         samples.rowStart.push_back(samples.positions.size());

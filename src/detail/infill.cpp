@@ -6,6 +6,8 @@
 #include <climits>
 #include <cmath>
 
+#include "detail/parallel.h"
+
 namespace focus::detail {
 
 namespace {
@@ -244,7 +246,7 @@ void inFill(FragmentField& field, int nthreads)
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         if (field.slabs[size_t(i)].size() > 0)
             inFillSlab(field, field.slabs[size_t(i)], steps[size_t(i)]);
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     field.fills = 0;
     for (const SlabFragments& slab : field.slabs)
         field.fills += std::count(slab.filled.begin(), slab.filled.end(), uint8_t(1));

@@ -14,6 +14,7 @@
 #include "detail/fragments.h"
 #include "detail/infill.h"
 #include "detail/layer_composite.h"
+#include "detail/parallel.h"
 #include "focus/samples.h"
 
 namespace focus::detail {
@@ -42,7 +43,7 @@ RadiusRange measureRadii(const OIIO::ImageBuf& samples, const DepthCoc& coc, int
                     row.max_px = std::max(row.max_px, r);
                 }
         }
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
     RadiusRange range{INFINITY, 0.0};
     for (const RadiusRange& row : rows)
         range.min_px = std::min(range.min_px, row.min_px), range.max_px = std::max(range.max_px, row.max_px);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <functional>
 
+#include "detail/parallel.h"
 #include "detail/psf_table_ops.h"
 #include "focus/psf_bank.h"
 
@@ -61,7 +62,7 @@ void forEachIndex(size_t count, int nthreads, const std::function<void(int64_t)>
                                    for (int64_t i = begin; i < end; ++i)
                                        task(i);
                                },
-                               OIIO::paropt(nthreads));
+                               parallelItems(nthreads));
 }
 
 /// Integrates the rungs that have no tables yet, then measures the differences not yet known.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/parallel.h"
 #include "focus/defocus.h"
 
 namespace focus::detail {
@@ -21,7 +22,7 @@ namespace {
 void forEachRow(const SampleField& field, int nthreads, const std::function<void(int)>& row)
 {
     OIIO::parallel_for(int64_t(field.window.ybegin), int64_t(field.window.yend),
-                       [&](int64_t y) { row(int(y)); }, OIIO::paropt(nthreads));
+                       [&](int64_t y) { row(int(y)); }, parallelItems(nthreads));
 }
 
 }  // namespace

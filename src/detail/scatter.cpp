@@ -6,6 +6,8 @@
 #include <atomic>
 #include <thread>
 
+#include "detail/parallel.h"
+
 namespace focus::detail {
 
 Band::Band(const OIIO::ROI& region, int band, int planes, std::vector<float>& storage)
@@ -167,7 +169,7 @@ void forEachBand(const OIIO::ROI& region, int nthreads, const std::function<void
                                            progress(float(finished) / float(bands));
                                    }
                                },
-                               OIIO::paropt(nthreads));
+                               parallelItems(nthreads));
 }
 
 void scatter(const ScatterJob& job)

@@ -1,5 +1,6 @@
 // Everything that touches OpenVDB: reading and listing grids, the per-thread probes (VolumeRayIntersector for
 // the active spans, BoxSampler for trilinear values), the light-transmittance cache and writing generated fog.
+#include "detail/parallel.h"
 #include "vdb/fog_grids.h"
 
 #include <algorithm>
@@ -177,7 +178,7 @@ void FogField::cacheLightTransmittance(const std::function<double(const Imath::V
                 for (auto voxel = leaves.leaf(size_t(i)).beginValueOn(); voxel; ++voxel)
                     voxel.setValue(float(transmittance(toImath(light->indexToWorld(voxel.getCoord())), probe)));
         },
-        OIIO::paropt(nthreads, OIIO::paropt::SplitDir::Y, 1));
+        parallelItems(nthreads));
     impl_->lightTransmittance = light;
 }
 
