@@ -148,4 +148,33 @@ TEST(FftFloat, MatchesTheDefinitionAtMixedRadixSizes)
     EXPECT_EQ(focus::detail::fftSize(257), 270);
 }
 
+TEST(FftFloat, PrunedTransformsEqualTheFullOne)
+{
+    using focus::detail::Cf;
+    const int n = 30;
+    const focus::detail::FftPlan plan(n);
+    std::vector<Cf> full(size_t(n) * n), scratch(8 * size_t(n));
+    std::vector<uint8_t> rowNonzero(size_t(n), 0);
+    for (int y = 7; y < 19; ++y) {
+        rowNonzero[size_t(y)] = 1;
+        for (int x = 0; x < n; ++x)
+            full[size_t(y) * n + size_t(x)] = {float(std::sin(0.3 * x + y)), float(std::cos(0.11 * x * y))};
+    }
+    std::vector<Cf> masked = full, rows = full;
+    plan.forward2d(full.data(), scratch.data());
+    plan.forward2d(masked.data(), scratch.data(), rowNonzero.data());
+    plan.forward2dRows(rows.data(), scratch.data(), 4, 21);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const Cf f = full[size_t(y) * n + size_t(x)], m = masked[size_t(y) * n + size_t(x)];
+            EXPECT_EQ(f.re, m.re);  // the same arithmetic on the nonzero rows, zeros elsewhere
+            EXPECT_EQ(f.im, m.im);
+            if (y < 4 || y >= 21)
+                continue;
+            const Cf r = rows[size_t(y) * n + size_t(x)];
+            EXPECT_NEAR(f.re, r.re, 1e-4 * n) << x << "," << y;
+            EXPECT_NEAR(f.im, r.im, 1e-4 * n) << x << "," << y;
+        }
+}
+
 }  // namespace

@@ -100,11 +100,24 @@ void FftPlan::forward(Cf* data, Cf* scratch) const
         std::copy(x, x + n_, data);
 }
 
-void FftPlan::forward2d(Cf* data, Cf* scratch) const
+void FftPlan::forward2d(Cf* data, Cf* scratch, const uint8_t* rowNonzero) const
+{
+    for (int row = 0; row < n_; ++row)
+        if (!rowNonzero || rowNonzero[row])
+            forward(data + size_t(row) * n_, scratch);
+    columns(data, scratch);
+}
+
+void FftPlan::forward2dRows(Cf* data, Cf* scratch, int y0, int y1) const
+{
+    columns(data, scratch);
+    for (int row = std::max(0, y0); row < std::min(n_, y1); ++row)
+        forward(data + size_t(row) * n_, scratch);
+}
+
+void FftPlan::columns(Cf* data, Cf* scratch) const
 {
     const int n = n_;
-    for (int row = 0; row < n; ++row)
-        forward(data + size_t(row) * n, scratch);
     // Columns seven at a time through contiguous copies: one pass over the rows' cache lines per seven.
     constexpr int kBlock = 7;  // seven columns + one transform's scratch fill the 8n values
     Cf* column = scratch + n;

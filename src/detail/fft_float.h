@@ -3,6 +3,7 @@
 // 2^a·3^b·5^c, so that a tile padded by a PSF's radius needs little more padding; freq_fft.h's radix-2 double
 // transform serves the small windows of the frequency estimator.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 namespace focus::detail {
@@ -29,10 +30,15 @@ public:
     int size() const { return n_; }
     /// In place over data[0 … n); scratch holds n values.
     void forward(Cf* data, Cf* scratch) const;
-    /// In place over an n×n row-major array (rows, then columns); scratch holds 8n values.
-    void forward2d(Cf* data, Cf* scratch) const;
+    /// In place over an n×n row-major array (rows, then columns); scratch holds 8n values. With rowNonzero,
+    /// rows r with rowNonzero[r] == 0 are known to be zeros: their transforms are zeros too and are skipped.
+    void forward2d(Cf* data, Cf* scratch, const uint8_t* rowNonzero = nullptr) const;
+    /// forward2d when only rows [y0, y1) of the result are read: the columns first, then just those rows.
+    void forward2dRows(Cf* data, Cf* scratch, int y0, int y1) const;
 
 private:
+    void columns(Cf* data, Cf* scratch) const;
+
     int n_;
     std::vector<int> radices_;
     std::vector<Cf> twiddles_;  ///< per stage, e^(−2πi r k / (Ns R)) at [k R + r]

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "detail/fft_float.h"
+#include "detail/parallel.h"
 
 namespace focus::detail {
 
@@ -186,7 +187,7 @@ SlabPlan planSlab(const LayerJob& job, const KernelIndex& index, const TileGrid&
     OIIO::parallel_for(int64_t(0), int64_t(plan.spectra.size()), [&](int64_t k) {
         const int key = plan.keyOfKernel[size_t(k)];
         plan.spectra[size_t(k)] = kernelSpectrum(index.table(key), index.rotated(key), *plan.fft);
-    }, OIIO::paropt(job.nthreads));
+    }, parallelItems(job.nthreads));
     return plan;
 }
 
@@ -203,6 +204,7 @@ struct TileScratch {
     std::vector<Contribution> contributions, sorted;
     std::vector<Cf> image, sums, fft;
     std::vector<float> layer, scales;
+    std::vector<uint8_t> rowNonzero;
 };
 
 /// Channel pairs: two real channels travel as one complex image (R + iG), since the kernels are real.
@@ -258,6 +260,7 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
         const std::vector<int>& channels = (*job.groups)[g].channels;
         for (size_t p = 0; 2 * p < channels.size(); ++p) {
             std::fill(t.image.begin(), t.image.end(), Cf{});
+            t.rowNonzero.assign(size_t(n), 0);
             for (size_t i = start[k]; i < start[k + 1]; ++i) {
                 const Contribution& c = t.sorted[i];
                 const int px = c.x - ox, py = c.y - oy;
@@ -267,8 +270,9 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
                 Cf& at = t.image[size_t(py) * size_t(n) + size_t(px)];
                 at.re += c.weight * v[channels[2 * p]];
                 at.im += 2 * p + 1 < channels.size() ? c.weight * v[channels[2 * p + 1]] : 0.0f;
+                t.rowNonzero[size_t(py)] = 1;
             }
-            fft.forward2d(t.image.data(), t.fft.data());
+            fft.forward2d(t.image.data(), t.fft.data(), t.rowNonzero.data());  // a slab's edge leaves rows empty
             const size_t pair = size_t(pairs.first[g]) + p;
             used[pair] = 1;
             Cf* sum = &t.sums[pair * area];
@@ -286,7 +290,8 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
             if (!used[pair])
                 continue;
             Cf* sum = &t.sums[pair * area];
-            fft.forward2d(sum, t.fft.data());  // conj(F(conj(X))) = N²·F⁻¹(X); the 1/N² is in the spectra
+            // conj(F(conj(X))) = N²·F⁻¹(X), the 1/N² in the spectra; only the layer's rows are read back.
+            fft.forward2dRows(sum, t.fft.data(), layer.y0 - oy, layer.y1 - oy);
             const int a = layout.firstPlane[g] + int(2 * p), b = 2 * p + 1 < channels.size() ? a + 1 : -1;
             for (int y = layer.y0; y < layer.y1; ++y)
                 for (int x = layer.x0; x < layer.x1; ++x) {
@@ -366,14 +371,14 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
             Band layer(partIn(tile, job.region), layout.planes, scratch.layer);
             spreadTile(job, layout, plan, index, slabs[s], tile, layer, scratch);
             overLayer(job.field->channels, plane, layer, running[size_t(i)]);
-        }, OIIO::paropt(job.nthreads));
+        }, parallelItems(job.nthreads));
         if (job.progress)
             job.progress(float(s + 1) / float(slabs.size()));
     }
     OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
         if (inRegion(i))
             writeBand(job, plane, running[size_t(i)]);
-    }, OIIO::paropt(job.nthreads));
+    }, parallelItems(job.nthreads));
     return kernels;
 }
 

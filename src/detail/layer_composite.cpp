@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "detail/parallel.h"
 #include "detail/sample_levels.h"
 
 namespace focus::detail {
@@ -24,7 +25,7 @@ void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>&
         slab.maxTableRadius = 0;
         for (size_t g = 0; g < G; ++g)
             slab.maxTableRadius = std::max(slab.maxTableRadius, largestTableRadius(*groups[g].bank, highest[g]));
-    }, OIIO::paropt(nthreads));
+    }, parallelItems(nthreads));
 }
 
 std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, int channels)
