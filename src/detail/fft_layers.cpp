@@ -107,6 +107,11 @@ struct KernelUse {
         ++fragments;
         x0 = std::min(x0, x), x1 = std::max(x1, x + 1), y0 = std::min(y0, y), y1 = std::max(y1, y + 1);
     }
+    void merge(const KernelUse& o)
+    {
+        fragments += o.fragments;
+        x0 = std::min(x0, o.x0), x1 = std::max(x1, o.x1), y0 = std::min(y0, o.y0), y1 = std::max(y1, o.y1);
+    }
 };
 
 /// What a slab convolves in the frequency domain, and where.
@@ -120,22 +125,35 @@ struct SlabPlan {
     KernelUse bounds;                      ///< output pixels of all the slab's fragments
 };
 
-/// The slab's uses of every key, in one pass.
+/// The slab's uses of every key, the rows shared between threads in bands and the bands' tallies merged.
 std::vector<KernelUse> measureUses(const LayerJob& job, const KernelIndex& index, const SlabFragments& slab,
                                    KernelUse& bounds)
 {
     const FragmentField& f = *job.field;
-    const int s = f.supersample;
+    const int s = f.supersample, rows = f.window.height();
+    constexpr int kRowsPerBand = 32;
+    const int bands = (rows + kRowsPerBand - 1) / kRowsPerBand;
+    std::vector<std::vector<KernelUse>> bandUses(static_cast<size_t>(bands));
+    std::vector<KernelUse> bandBounds(static_cast<size_t>(bands));
+    OIIO::parallel_for(int64_t(0), int64_t(bands), [&](int64_t b) {
+        std::vector<KernelUse> uses(size_t(index.size()));
+        for (int row = int(b) * kRowsPerBand; row < std::min(rows, int(b + 1) * kRowsPerBand); ++row)
+            for (uint32_t i = slab.rowStart[size_t(row)]; i < slab.rowStart[size_t(row) + 1]; ++i) {
+                const int ix = slab.x[i], iy = f.window.ybegin + row;
+                bandBounds[size_t(b)].add(floorDiv(ix, s), floorDiv(iy, s));
+                forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float) {
+                    uses[size_t(index.key(g, level, ix, iy, slab.radius_px[i] < 0.0f))].add(floorDiv(ix, s),
+                                                                                           floorDiv(iy, s));
+                });
+            }
+        bandUses[size_t(b)] = std::move(uses);
+    }, parallelItems(job.nthreads));
     std::vector<KernelUse> uses(size_t(index.size()));
-    for (int row = 0; row < f.window.height(); ++row)
-        for (uint32_t i = slab.rowStart[size_t(row)]; i < slab.rowStart[size_t(row) + 1]; ++i) {
-            const int ix = slab.x[i], iy = f.window.ybegin + row;
-            bounds.add(floorDiv(ix, s), floorDiv(iy, s));
-            forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float) {
-                uses[size_t(index.key(g, level, ix, iy, slab.radius_px[i] < 0.0f))].add(floorDiv(ix, s),
-                                                                                       floorDiv(iy, s));
-            });
-        }
+    for (int b = 0; b < bands; ++b) {
+        bounds.merge(bandBounds[size_t(b)]);
+        for (size_t k = 0; k < uses.size(); ++k)
+            uses[k].merge(bandUses[size_t(b)][k]);
+    }
     return uses;
 }
 
@@ -352,6 +370,10 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
     const KernelIndex index(*job.groups, layout, mergedLevels);
     const TileGrid grid(job.window);
     std::vector<std::vector<float>> runningStorage(size_t(grid.count()));
+    // The tiles' pages first touched by the threads together, not faulted in one by one by this one.
+    OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
+        runningStorage[size_t(i)].resize(size_t(partIn(grid.tile(int(i)), job.region).npixels()) * layout.planes);
+    }, parallelItems(job.nthreads));
     std::vector<Band> running;  // per tile, its part in the region (maybe none)
     running.reserve(size_t(grid.count()));
     for (int i = 0; i < grid.count(); ++i)

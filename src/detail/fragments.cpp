@@ -112,6 +112,62 @@ OIIO::ROI paddedWindow(const OIIO::ROI& samples, const OIIO::ROI& display, int p
     return w;
 }
 
+/// The rows' per-pixel records joined into one frame-wide list and its per-pixel starts (a prefix sum), each row
+/// copied by its own task into storage allocated once.
+template <class Record>
+void joinRows(const std::vector<RowFragments>& rows, std::vector<uint32_t> RowFragments::*counts,
+              std::vector<Record> RowFragments::*records, std::vector<uint32_t>& start, std::vector<Record>& all,
+              int nthreads)
+{
+    std::vector<size_t> firstPixel(rows.size() + 1, 0), firstRecord(rows.size() + 1, 0);
+    for (size_t r = 0; r < rows.size(); ++r) {
+        firstPixel[r + 1] = firstPixel[r] + (rows[r].*counts).size();
+        firstRecord[r + 1] = firstRecord[r] + (rows[r].*records).size();
+    }
+    start.resize(firstPixel.back() + 1);
+    all.resize(firstRecord.back());
+    start[0] = 0;
+    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t r) {
+        uint32_t next = uint32_t(firstRecord[size_t(r)]);
+        const std::vector<uint32_t>& n = rows[size_t(r)].*counts;
+        for (size_t p = 0; p < n.size(); ++p)
+            start[firstPixel[size_t(r)] + p + 1] = next += n[p];
+        std::copy((rows[size_t(r)].*records).begin(), (rows[size_t(r)].*records).end(),
+                  all.begin() + std::ptrdiff_t(firstRecord[size_t(r)]));
+    }, parallelItems(nthreads));
+}
+
+/// Fragments per (field row, slab) and the slabs' row starts: a counting sort's first pass, so that the rows can
+/// then be scattered into their slabs in parallel, each fragment written once into storage allocated once.
+void countIntoSlabs(const std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow, int lo,
+                    FragmentField& field, int nthreads)
+{
+    const size_t S = field.slabs.size(), R = size_t(field.window.height());
+    std::vector<uint32_t> counts(R * S, 0);
+    const int rowOffset = samplesWindow.ybegin - field.window.ybegin;
+    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t y) {
+        uint32_t* row = &counts[size_t(y + rowOffset) * S];
+        for (const RowFragments::Entry& e : rows[size_t(y)].entries)
+            ++row[size_t(e.slab - lo)];
+    }, parallelItems(nthreads));
+    const int channels = field.channels.count();
+    OIIO::parallel_for(int64_t(0), int64_t(S), [&](int64_t i) {
+        SlabFragments& slab = field.slabs[size_t(i)];
+        slab.slab = lo + int(i);
+        slab.rowStart.resize(R + 1);
+        uint32_t total = 0;
+        for (size_t r = 0; r < R; ++r) {
+            slab.rowStart[r] = total;
+            total += counts[r * S + size_t(i)];
+        }
+        slab.rowStart[R] = total;
+        slab.x.resize(total);
+        slab.radius_px.resize(total);
+        slab.values.resize(size_t(total) * size_t(channels));
+        slab.filled.assign(total, 0);
+    }, parallelItems(nthreads));
+}
+
 /// Sorts the rows' fragments into their slabs, rows in order and x increasing within a row.
 void gatherSlabs(std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow, FragmentField& field, int nthreads)
 {
@@ -123,29 +179,26 @@ void gatherSlabs(std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow
     if (lo > hi)
         return;
     field.slabs.resize(size_t(hi - lo + 1));
+    countIntoSlabs(rows, samplesWindow, lo, field, nthreads);
     const int channels = field.channels.count();
+    const size_t rowOffset = size_t(samplesWindow.ybegin - field.window.ybegin);
+    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t y) {
+        const RowFragments& row = rows[size_t(y)];
+        std::vector<uint32_t> next(field.slabs.size());
+        for (size_t i = 0; i < next.size(); ++i)
+            next[i] = field.slabs[i].rowStart[size_t(y) + rowOffset];
+        for (size_t e = 0; e < row.entries.size(); ++e) {
+            SlabFragments& slab = field.slabs[size_t(row.entries[e].slab - lo)];
+            const uint32_t f = next[size_t(row.entries[e].slab - lo)]++;
+            slab.x[f] = row.entries[e].x;
+            slab.radius_px[f] = row.entries[e].radius_px;
+            std::copy_n(&row.values[e * size_t(channels)], channels, &slab.values[size_t(f) * size_t(channels)]);
+        }
+    }, parallelItems(nthreads));
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
-        slab.slab = lo + int(i);
-        slab.rowStart.assign(size_t(field.window.height()) + 1, 0);
-        for (int y = field.window.ybegin; y < field.window.yend; ++y) {
-            const size_t r = size_t(y - field.window.ybegin);
-            slab.rowStart[r] = uint32_t(slab.x.size());
-            if (y < samplesWindow.ybegin || y >= samplesWindow.yend)
-                continue;
-            const RowFragments& row = rows[size_t(y - samplesWindow.ybegin)];
-            for (size_t e = 0; e < row.entries.size(); ++e) {
-                if (row.entries[e].slab != slab.slab)
-                    continue;
-                slab.x.push_back(row.entries[e].x);
-                slab.radius_px.push_back(row.entries[e].radius_px);
-                slab.values.insert(slab.values.end(), &row.values[e * size_t(channels)],
-                                   &row.values[e * size_t(channels)] + channels);
-                slab.maxAbsRadius_px = std::max(slab.maxAbsRadius_px, double(std::abs(row.entries[e].radius_px)));
-            }
-        }
-        slab.rowStart.back() = uint32_t(slab.x.size());
-        slab.filled.assign(slab.x.size(), 0);
+        for (float r : slab.radius_px)
+            slab.maxAbsRadius_px = std::max(slab.maxAbsRadius_px, double(std::abs(r)));
     }, parallelItems(nthreads));
     for (const SlabFragments& slab : field.slabs)
         field.fragments += (long long)slab.size();
@@ -199,16 +252,10 @@ void buildFragments(const OIIO::ImageBuf& samples, const FragmentSettings& setti
             pixelFragments(aligned, pixel, x, settings, row);
         }
     }, parallelItems(nthreads));
-    field.unknownStart.push_back(0);
-    field.transmittanceStart.push_back(0);
-    for (const RowFragments& row : rows) {
-        for (uint32_t count : row.unknownCounts)
-            field.unknownStart.push_back(field.unknownStart.back() + count);
-        for (uint32_t count : row.transmittanceCounts)
-            field.transmittanceStart.push_back(field.transmittanceStart.back() + count);
-        field.unknownSlabs.insert(field.unknownSlabs.end(), row.unknown.begin(), row.unknown.end());
-        field.transmittance.insert(field.transmittance.end(), row.transmittance.begin(), row.transmittance.end());
-    }
+    joinRows(rows, &RowFragments::unknownCounts, &RowFragments::unknown, field.unknownStart, field.unknownSlabs,
+             nthreads);
+    joinRows(rows, &RowFragments::transmittanceCounts, &RowFragments::transmittance, field.transmittanceStart,
+             field.transmittance, nthreads);
     gatherSlabs(rows, field.samplesWindow, field, nthreads);
 }
 

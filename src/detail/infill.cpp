@@ -53,7 +53,8 @@ OIIO::ROI slabWindow(const FragmentField& field, const SlabFragments& slab, int 
 }
 
 /// The grid over `window`: the slab's fragments summed per pixel, what is known where.
-void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OIIO::ROI& window, SlabGrid& grid)
+void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OIIO::ROI& window, SlabGrid& grid,
+                 int nthreads)
 {
     grid.window = window;
     grid.channels = field.channels.count();
@@ -63,14 +64,14 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
     grid.content.assign(n, 0);
     grid.knownAt.resize(n);
     grid.receives.resize(n);
-    for (int y = window.ybegin; y < window.yend; ++y)
+    std::vector<float> weight(n, 0.0f);
+    OIIO::parallel_for(int64_t(window.ybegin), int64_t(window.yend), [&](int64_t y64) {  // rows apart: no races
+        const int y = int(y64);
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
             grid.receives[p] = field.unknown(slab.slab, x, y);
             grid.knownAt[p] = grid.receives[p] || field.seen(slab.slab, x, y) < kSeenEnough ? kUnknown : 0;
         }
-    std::vector<float> weight(n, 0.0f);
-    for (int y = window.ybegin; y < window.yend; ++y) {
         const size_t row = size_t(y - field.window.ybegin);
         for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
             const size_t p = grid.index(slab.x[f], y);
@@ -83,10 +84,10 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
             weight[p] += w;
             grid.content[p] = 1;
         }
-    }
-    for (size_t p = 0; p < n; ++p)
-        if (grid.content[p])
-            grid.radius[p] /= weight[p];
+        for (size_t p = grid.index(window.xbegin, y); p < grid.index(window.xbegin, y) + size_t(window.width()); ++p)
+            if (grid.content[p])
+                grid.radius[p] /= weight[p];
+    }, parallelItems(nthreads));
 }
 
 template <class F>
@@ -121,12 +122,13 @@ std::vector<size_t> firstRing(const SlabGrid& grid)
 /// Ring `step`: every pixel takes the mean of the pixels within `reach` known before this step (the slab's own
 /// blur averages the estimate over its circle of confusion anyway, and a wider mean does not copy one row of a
 /// fine texture into the hole), then is known.
-void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int reach)
+void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int reach, int nthreads)
 {
     const int C = grid.channels, W = grid.window.width();
     std::vector<float> values(ring.size() * size_t(C), 0.0f), radius(ring.size(), 0.0f);
     std::vector<uint8_t> content(ring.size(), 0);
-    for (size_t i = 0; i < ring.size(); ++i) {
+    // Each pixel of the ring reads only pixels known before this step and writes its own entry: any order.
+    OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {
         const int x = grid.window.xbegin + int(ring[i] % size_t(W)), y = grid.window.ybegin + int(ring[i] / size_t(W));
         int known = 0, withContent = 0;
         const OIIO::ROI box(std::max(x - reach, grid.window.xbegin), std::min(x + reach + 1, grid.window.xend),
@@ -150,7 +152,7 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int rea
             radius[i] /= float(withContent);
             content[i] = 1;
         }
-    }
+    }, parallelItems(nthreads));
     for (size_t i = 0; i < ring.size(); ++i) {
         std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
         grid.radius[ring[i]] = radius[i];
@@ -180,56 +182,72 @@ std::vector<size_t> nextRing(const SlabGrid& grid, const std::vector<size_t>& ri
     return next;
 }
 
-/// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x.
-void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab)
+/// Whether the grid's pixel p becomes a filled fragment.
+bool isFill(const SlabGrid& grid, size_t p)
 {
-    const int C = grid.channels;
+    return grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p];
+}
+
+/// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x: the rows' sizes
+/// counted first, so that each row is then written by its own task into storage allocated once.
+void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
+{
+    const int C = grid.channels, rows = field.window.height();
+    const auto gridRow = [&](int row) {
+        const int y = field.window.ybegin + row;
+        return y >= grid.window.ybegin && y < grid.window.yend ? y : INT_MIN;
+    };
     SlabFragments merged;
     merged.slab = slab.slab;
     merged.maxAbsRadius_px = slab.maxAbsRadius_px;
-    merged.rowStart.push_back(0);
-    for (int y = field.window.ybegin; y < field.window.yend; ++y) {
-        const size_t row = size_t(y - field.window.ybegin);
-        uint32_t f = slab.rowStart[row];
-        auto keepUpTo = [&](int x) {  // the slab's own fragments left of x
-            for (; f < slab.rowStart[row + 1] && slab.x[f] < x; ++f) {
-                merged.x.push_back(slab.x[f]);
-                merged.radius_px.push_back(slab.radius_px[f]);
-                merged.values.insert(merged.values.end(), &slab.values[size_t(f) * C], &slab.values[size_t(f) * C] + C);
-                merged.filled.push_back(0);
-            }
+    merged.rowStart.assign(size_t(rows) + 1, 0);
+    OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
+        uint32_t fills = 0;
+        if (const int y = gridRow(int(row)); y != INT_MIN)
+            for (int x = grid.window.xbegin; x < grid.window.xend; ++x)
+                fills += isFill(grid, grid.index(x, y));
+        merged.rowStart[size_t(row) + 1] = slab.rowStart[size_t(row) + 1] - slab.rowStart[size_t(row)] + fills;
+    }, parallelItems(nthreads));
+    for (int row = 0; row < rows; ++row)
+        merged.rowStart[size_t(row) + 1] += merged.rowStart[size_t(row)];
+    const size_t total = merged.rowStart.back();
+    merged.x.resize(total), merged.radius_px.resize(total), merged.values.resize(total * size_t(C));
+    merged.filled.resize(total);
+    OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
+        uint32_t out = merged.rowStart[size_t(row)], f = slab.rowStart[size_t(row)];
+        const auto put = [&](int x, float radius, const float* values, uint8_t filled) {
+            merged.x[out] = x, merged.radius_px[out] = radius, merged.filled[out] = filled;
+            std::copy_n(values, C, &merged.values[size_t(out) * size_t(C)]);
+            ++out;
         };
-        const bool inGrid = y >= grid.window.ybegin && y < grid.window.yend;
-        for (int x = grid.window.xbegin; inGrid && x < grid.window.xend; ++x) {
-            keepUpTo(x + 1);
-            const size_t p = grid.index(x, y);
-            if (grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p]) {
-                merged.x.push_back(x);
-                merged.radius_px.push_back(grid.radius[p]);
-                merged.values.insert(merged.values.end(), &grid.values[p * C], &grid.values[p * C] + C);
-                merged.filled.push_back(1);
+        const auto keepUpTo = [&](int x) {  // the slab's own fragments left of x
+            for (; f < slab.rowStart[size_t(row) + 1] && slab.x[f] < x; ++f)
+                put(slab.x[f], slab.radius_px[f], &slab.values[size_t(f) * size_t(C)], 0);
+        };
+        if (const int y = gridRow(int(row)); y != INT_MIN)
+            for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
+                keepUpTo(x + 1);
+                const size_t p = grid.index(x, y);
+                if (isFill(grid, p))
+                    put(x, grid.radius[p], &grid.values[p * size_t(C)], 1);
             }
-        }
         keepUpTo(INT_MAX);
-        merged.rowStart.push_back(uint32_t(merged.x.size()));
-    }
+    }, parallelItems(nthreads));
     slab = std::move(merged);
 }
 
-void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps)
+void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, SlabGrid& grid, int nthreads)
 {
     const int s = field.supersample;
     const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
-    thread_local SlabGrid grid;
-    thread_local std::vector<int> queued;
-    prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid);
-    queued.assign(grid.knownAt.size(), 0);
+    prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid, nthreads);
+    std::vector<int> queued(grid.knownAt.size(), 0);
     std::vector<size_t> ring = firstRing(grid);
     for (int step = 1; step <= steps && !ring.empty(); ++step) {
-        fillRing(grid, ring, step, reach);
+        fillRing(grid, ring, step, reach, nthreads);
         ring = nextRing(grid, ring, queued, step);
     }
-    mergeFills(field, grid, slab);
+    mergeFills(field, grid, slab, nthreads);
 }
 
 }  // namespace
@@ -243,10 +261,12 @@ void inFill(FragmentField& field, int nthreads)
         steps[i] = int(std::ceil((widestInFront + field.slabs[i].maxAbsRadius_px) * field.supersample)) + 1;
         widestInFront = std::max(widestInFront, field.slabs[i].maxAbsRadius_px);
     }
-    OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
-        if (field.slabs[size_t(i)].size() > 0)
-            inFillSlab(field, field.slabs[size_t(i)], steps[size_t(i)]);
-    }, parallelItems(nthreads));
+    // Slab after slab, the threads sharing each one's rows and rings: one slab (a background) often holds most
+    // of the frame, so sharing the slabs themselves would leave the other threads idle.
+    SlabGrid grid;
+    for (size_t i = 0; i < field.slabs.size(); ++i)
+        if (field.slabs[i].size() > 0)
+            inFillSlab(field, field.slabs[i], steps[i], grid, nthreads);
     field.fills = 0;
     for (const SlabFragments& slab : field.slabs)
         field.fills += std::count(slab.filled.begin(), slab.filled.end(), uint8_t(1));
