@@ -12,6 +12,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
+#include "focus/huge_pages.h"
 
 namespace {
 
@@ -92,6 +93,7 @@ public:
 
 int main(int argc, char** argv)
 {
+    focus::reexecWithHugePages(argv);  // as focustool runs
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

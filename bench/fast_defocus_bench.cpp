@@ -23,6 +23,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
+#include "focus/huge_pages.h"
 
 namespace {
 
@@ -272,6 +273,7 @@ void printSummary()
 
 int main(int argc, char** argv)
 {
+    focus::reexecWithHugePages(argv);  // as focustool runs
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

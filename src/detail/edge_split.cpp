@@ -4,6 +4,7 @@
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
+#include <climits>
 #include <cstring>
 #include <numeric>
 
@@ -34,11 +35,20 @@ struct Side {
 
 class EdgeSplitter {
 public:
-    EdgeSplitter(const OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel)
+    EdgeSplitter(const OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel,
+                 int nthreads)
         : deep_(*samples.deepdata()), roi_(samples.roi()), channels_(deep_.channels()), z_(deep_.Z_channel()),
           alpha_(alphaChannel), alphaOf_(alphaChannels(samples.spec(), channels_ - 2, alphaChannel)),
-          samples_(samples), coc_(coc), slabs_(slabs)
+          samples_(samples), opaqueSlab_(roi_.npixels())
     {
+        // Each pixel's slab once: every pixel is the neighbour of eight others.
+        OIIO::parallel_for(int64_t(roi_.ybegin), int64_t(roi_.yend), [&](int64_t y) {
+            for (int x = roi_.xbegin; x < roi_.xend; ++x) {
+                const int64_t p = samples_.pixelindex(x, int(y), 0);
+                const bool opaque = deep_.samples(p) == 1 && deep_.deep_value(p, alpha_, 0) >= kOpaqueAlpha;
+                opaqueSlab_[size_t(p)] = opaque ? slabs.slab(coc.radius_px(deep_.deep_value(p, z_, 0))) : kNotOpaque;
+            }
+        }, parallelItems(nthreads));
     }
 
     /// The split samples of pixel (x, y) appended to `out` (channels per sample); their count.
@@ -61,8 +71,8 @@ private:
     int channels_, z_, alpha_;
     std::vector<int> alphaOf_;
     const OIIO::ImageBuf& samples_;
-    const DepthCoc& coc_;
-    const SlabScale& slabs_;
+    static constexpr int kNotOpaque = INT_MIN;
+    std::vector<int> opaqueSlab_;  ///< per pixel, the slab of its one opaque sample, or kNotOpaque
 };
 
 Neighbour EdgeSplitter::opaqueSample(int x, int y) const
@@ -70,10 +80,9 @@ Neighbour EdgeSplitter::opaqueSample(int x, int y) const
     if (!roi_.contains(x, y))
         return {nullptr, 0};
     const int64_t p = samples_.pixelindex(x, y, 0);
-    if (deep_.samples(p) != 1 || deep_.deep_value(p, alpha_, 0) < kOpaqueAlpha)
+    if (opaqueSlab_[size_t(p)] == kNotOpaque)
         return {nullptr, 0};
-    const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
-    return {v, slabs_.slab(coc_.radius_px(v[z_]))};
+    return {static_cast<const float*>(deep_.data_ptr(p, 0, 0)), opaqueSlab_[size_t(p)]};
 }
 
 void EdgeSplitter::accumulate(Side& side, const Neighbour& n) const
@@ -174,7 +183,7 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
 {
     const OIIO::ROI roi = samples.roi();
     const int channels = samples.nchannels();
-    const EdgeSplitter splitter(samples, coc, slabs, alphaChannel);
+    const EdgeSplitter splitter(samples, coc, slabs, alphaChannel, nthreads);
     std::vector<std::vector<float>> rows(size_t(roi.height()));
     std::vector<unsigned> counts(roi.npixels());
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
@@ -183,6 +192,8 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
             counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] = unsigned(splitter.split(x, int(y), rows[r]));
     }, parallelItems(nthreads));
     const long long split = std::count(counts.begin(), counts.end(), 2u);
+    if (split == 0)
+        return 0;  // the samples as they are
     OIIO::ImageBuf out(samples.spec());
     OIIO::DeepData& deep = *out.deepdata();
     deep.set_all_samples(counts);

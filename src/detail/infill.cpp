@@ -43,10 +43,12 @@ OIIO::ROI slabWindow(const FragmentField& field, const SlabFragments& slab, int 
     OIIO::ROI box(INT_MAX, INT_MIN, INT_MAX, INT_MIN);
     for (int y = field.window.ybegin; y < field.window.yend; ++y) {
         const size_t row = size_t(y - field.window.ybegin);
-        for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
-            box.xbegin = std::min(box.xbegin, int(slab.x[f])), box.xend = std::max(box.xend, int(slab.x[f]) + 1);
-            box.ybegin = std::min(box.ybegin, y), box.yend = std::max(box.yend, y + 1);
-        }
+        const uint32_t first = slab.rowStart[row], end = slab.rowStart[row + 1];
+        if (first == end)
+            continue;
+        // A row's fragments are in increasing x: its first and last bound it.
+        box.xbegin = std::min(box.xbegin, int(slab.x[first])), box.xend = std::max(box.xend, int(slab.x[end - 1]) + 1);
+        box.ybegin = std::min(box.ybegin, y), box.yend = std::max(box.yend, y + 1);
     }
     box.xbegin -= margin, box.xend += margin, box.ybegin -= margin, box.yend += margin;
     return OIIO::roi_intersection(box, field.window);
@@ -101,10 +103,11 @@ void forNeighbours(const OIIO::ROI& w, int x, int y, F f)
 
 /// The unknown pixels next to a known one holding fragments: the first ring (the estimate spreads from the slab's
 /// surfaces; where none are near, the unknown stays empty).
-std::vector<size_t> firstRing(const SlabGrid& grid)
+std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
 {
-    std::vector<size_t> ring;
-    for (int y = grid.window.ybegin; y < grid.window.yend; ++y)
+    std::vector<std::vector<size_t>> rows(static_cast<size_t>(grid.window.height()));
+    OIIO::parallel_for(int64_t(grid.window.ybegin), int64_t(grid.window.yend), [&](int64_t y64) {
+        const int y = int(y64);
         for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
             if (grid.knownAt[grid.index(x, y)] != kUnknown)
                 continue;
@@ -114,8 +117,12 @@ std::vector<size_t> firstRing(const SlabGrid& grid)
                 touches |= grid.knownAt[q] == 0 && grid.content[q];
             });
             if (touches)
-                ring.push_back(grid.index(x, y));
+                rows[size_t(y - grid.window.ybegin)].push_back(grid.index(x, y));
         }
+    }, parallelItems(nthreads));
+    std::vector<size_t> ring;
+    for (const std::vector<size_t>& row : rows)
+        ring.insert(ring.end(), row.begin(), row.end());
     return ring;
 }
 
@@ -242,7 +249,7 @@ void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, Slab
     const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
     prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid, nthreads);
     std::vector<int> queued(grid.knownAt.size(), 0);
-    std::vector<size_t> ring = firstRing(grid);
+    std::vector<size_t> ring = firstRing(grid, nthreads);
     for (int step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
         ring = nextRing(grid, ring, queued, step);

@@ -3,6 +3,7 @@
 // Exit status: 0 done, 1 a command failed (bad input, bad value), 2 the command line does not parse. Every
 // failure is one line on stderr naming the file and the problem; a signal is never the way out of a bad file.
 #include "focus/command.h"
+#include "focus/huge_pages.h"
 #include "focus/image_io.h"
 
 #include <OpenImageIO/argparse.h>
@@ -101,10 +102,24 @@ void installSignalHandlers()
     std::signal(SIGXFSZ, SIG_IGN);
 }
 
+/// Whether the command line runs a whole-frame pass (defocus, refocus, render, frequency maps, volumes): the
+/// jobs whose hundreds of MB of fresh memory huge pages serve better, well worth a second start-up (~0.3 s
+/// here, mostly the dynamic loader) that a --lensinfo or an -i … -o copy would only pay for.
+bool runsWholeFramePass(int argc, const char** argv)
+{
+    for (int i = 1; i < argc; ++i)
+        for (const char* command : {"--defocus", "--refocus", "--render", "--freqmap", "--vdbdeep"})
+            if (OIIO::Strutil::starts_with(argv[i], command))
+                return true;
+    return false;
+}
+
 }  // namespace
 
 int main(int argc, const char** argv)
 {
+    if (runsWholeFramePass(argc, argv))
+        focus::reexecWithHugePages(const_cast<char* const*>(argv));
     installSignalHandlers();
     focus::Session session(std::cout, std::cerr);
     auto& registry = focus::CommandRegistry::global();

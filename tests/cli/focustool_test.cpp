@@ -26,6 +26,31 @@ TEST(Focustool, LensInfoPrintsTable1RowAsJson)
     EXPECT_NEAR(j.at("depth_of_field_mm").get<double>(), 849, 1.5);
 }
 
+TEST(Focustool, RunsTheSameOnHugePagesAndWithout)
+{
+    // A whole-frame pass makes focustool run itself again with glibc.malloc.hugetlb=1 (huge_pages.h): argv must
+    // survive the exec, a user's own GLIBC_TUNABLES be kept, and FOCUS_HUGE_PAGES=0 skip it, all giving the
+    // same bytes.
+    const std::string dir = scratchDir();
+    const auto defocus = [&](const std::string& name, const std::vector<std::string>& env) {
+        const std::string out = dir + "/" + name + " refocused.exr";  // a space in an argument, across the exec
+        const auto r = runFocustool({focus::test::sample("scene.exr"), "--lens:focal=50:fstop=2.8:focus=2",
+                                     "--defocus:psf=disc", "-o", out}, env);
+        EXPECT_EQ(r.exitCode, 0) << name << ": " << r.err;
+        return out;
+    };
+    const std::string plain = defocus("plain", {});
+    for (const auto& [name, env] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"optout", {"FOCUS_HUGE_PAGES=0"}},
+             {"theirs", {"GLIBC_TUNABLES=glibc.malloc.tcache_count=0"}},
+             {"off", {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"}}}) {
+        OIIO::ImageBuf a(plain), b(defocus(name, env));
+        const auto diff = OIIO::ImageBufAlgo::compare(a, b, 0.0f, 0.0f);
+        EXPECT_FALSE(diff.error) << name;
+        EXPECT_EQ(diff.maxerror, 0.0) << name;
+    }
+}
+
 TEST(Focustool, LensInfoFarLimitIsNullBeyondHyperfocal)
 {
     auto r = runFocustool({"--lensinfo:focal=55:fstop=22:focus=3"});  // metres by default; H = 2.5 m
