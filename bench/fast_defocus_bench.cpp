@@ -29,6 +29,7 @@ namespace {
 
 constexpr int kWidth = 1920, kHeight = 1080;
 constexpr double kCocDiameters_px[] = {4.0, 16.0, 64.0, 128.0};
+constexpr double kThreadCocDiameters_px[] = {4.0, 64.0, 128.0};
 constexpr focus::PsfKind kPsfs[] = {focus::PsfKind::Disc, focus::PsfKind::Blades, focus::PsfKind::Lommel};
 
 /// The flat frame as deep samples: the surface, a veil at 1.3 m (alpha 0.2, stripes) over all of it and a
@@ -183,7 +184,9 @@ void run(benchmark::State& state, Case c)
 }
 
 /// Per input the scatter first (the fft runs' reference), then fft; at the largest circles of the flat disc
-/// frame also fft with other merged levels and on one and two threads.
+/// frame also fft with other merged levels. Last, the flat disc frame on one and two threads at 4, 64 and
+/// 128 px, in three interleaved rounds (the fastest of each kept): this machine's speed drifts from minute to
+/// minute, and a ratio of two single runs minutes apart says more about the drift than about the threads.
 void registerCases()
 {
     std::vector<Case> cases;
@@ -196,9 +199,11 @@ void registerCases()
                     continue;
                 for (int merged : {0, 1, 2, 4})
                     cases.push_back({deep, psf, d, focus::DefocusMethod::Fft, 0, merged});
-                for (int threads : {1, 2})
-                    cases.push_back({deep, psf, d, focus::DefocusMethod::Fft, threads});
             }
+    for (double d : kThreadCocDiameters_px)
+        for (int round = 0; round < 3; ++round)
+            for (int threads : {1, 2})
+                cases.push_back({false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, threads});
     for (const Case& c : cases)
         benchmark::RegisterBenchmark(c.name().c_str(), run, c)
             ->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -215,13 +220,16 @@ public:
     }
 };
 
+/// The fastest run of a case (cases repeated in rounds have several).
 const Result* find(bool deep, focus::PsfKind psf, double d, focus::DefocusMethod method, int threads = 0)
 {
+    const Result* fastest = nullptr;
     for (const Result& r : results)
         if (r.c.deep == deep && r.c.psf == psf && r.c.diameter_px == d && r.c.method == method
-            && r.c.threads == threads && r.c.merged < 0 && r.seconds > 0.0)
-            return &r;
-    return nullptr;
+            && r.c.threads == threads && r.c.merged < 0 && r.seconds > 0.0
+            && (!fastest || r.seconds < fastest->seconds))
+            fastest = &r;
+    return fastest;
 }
 
 void printSummary()
@@ -260,11 +268,11 @@ void printSummary()
                             deep ? "deep" : "flat", focus::psfKindName(psf), large->seconds / small->seconds,
                             large->cpuSeconds / small->cpuSeconds);
         }
-    for (double d : {64.0, 128.0}) {
+    for (double d : kThreadCocDiameters_px) {
         const Result* one = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 1);
         const Result* two = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 2);
         if (one && two)
-            std::printf("fft flat disc CoC %.0f px: 1 thread %.0f ms, 2 threads %.0f ms: %.2fx\n", d,
+            std::printf("fft flat disc CoC %.0f px, fastest of 3 rounds: 1 thread %.0f ms, 2 threads %.0f ms: %.2fx\n", d,
                         one->seconds * 1e3, two->seconds * 1e3, one->seconds / two->seconds);
     }
 }

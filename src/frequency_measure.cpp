@@ -1,11 +1,11 @@
 // §4.1's measurement of image bandwidth: the 98th percentile of a windowed FFT around each pixel (Fig. 6).
-#include "detail/parallel.h"
 #include "focus/frequency.h"
 
 #include <OpenImageIO/parallel.h>
 
 #include "detail/freq_fft.h"
 #include "detail/freq_maps.h"
+#include "detail/parallel.h"
 #include "detail/freq_spectrum.h"
 
 namespace focus {

@@ -1,5 +1,4 @@
 // The grid's predicted image spectra pooled under the measurement's window (Soler et al. 2009 §4.1, Fig. 6).
-#include "detail/parallel.h"
 #include "focus/frequency.h"
 
 #include <OpenImageIO/parallel.h>
@@ -7,6 +6,7 @@
 #include "detail/freq_fft.h"
 #include "detail/freq_grid.h"
 #include "detail/freq_maps.h"
+#include "detail/parallel.h"
 #include "detail/freq_spectrum.h"
 
 namespace focus {

@@ -56,7 +56,8 @@ public:
                                                                 : polygonAreaInRect(iris, r);
             return aspect_ * area;
         };
-        fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px, quadrantSymmetric_, pixelWeight, table);
+        fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px,
+                  quadrantSymmetric_ ? TableSymmetry::Quadrant : TableSymmetry::None, pixelWeight, table);
     }
 
 private:

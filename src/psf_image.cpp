@@ -181,7 +181,7 @@ public:
             return toPixels
                    * summedArea_.integral({r.x0 * scale + cx, r.x1 * scale + cx, r.y0 * scale + cy, r.y1 * scale + cy});
         };
-        fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px, false, pixelWeight, table);
+        fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px, TableSymmetry::None, pixelWeight, table);
     }
 
 private:

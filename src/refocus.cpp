@@ -1,6 +1,5 @@
 // refocus(): thin-lens rays marched through a deep image, sampled uniformly (the baseline) or adaptively
 // (Soler et al. 2009 §3.4, in refocus_adaptive.cpp).
-#include "detail/parallel.h"
 #include "focus/refocus.h"
 
 #include <OpenImageIO/parallel.h>
@@ -12,6 +11,7 @@
 
 #include "detail/deep_ray_march.h"
 #include "detail/freq_maps.h"
+#include "detail/parallel.h"
 #include "detail/refocus_adaptive.h"
 #include "detail/sampling.h"
 

@@ -337,9 +337,34 @@ PsfTable fineShellLommelTable(double kappa, double R, double offsetX, double off
     const detail::RadialProfile shells = detail::profileFromPoints(
         [&](double r) { return lommel::intensity(kappa * R, kappa * r); }, rule, {support, shell, shell});
     PsfTable table;
-    detail::fillTable(support, offsetX, offsetY, false,
+    detail::fillTable(support, offsetX, offsetY, detail::TableSymmetry::None,
                       [&](const detail::Rect& p) { return detail::integrateProfileOverRect(shells, p); }, table);
     return table;
+}
+
+TEST(PixelIntegration, SymmetricFillsEqualTheFullOne)
+{
+    // A round profile on square pixels: evaluating an eighth (Octant) or a quarter (Quadrant) of the table and
+    // mirroring it must give every pixel the full evaluation's weight, at a centred and a diagonal offset.
+    const detail::GaussLegendre rule(2);
+    const detail::RadialProfile shells = detail::profileFromPoints(
+        [](double r) { return 1.0 + std::cos(3.0 * r); }, rule, {6.3, 1.0 / 32.0, 1.0 / 32.0});
+    const auto weight = [&](const detail::Rect& p) { return detail::integrateProfileOverRect(shells, p); };
+    for (const double offset : {0.0, 0.25}) {
+        PsfTable full, octant, quadrant;
+        detail::fillTable(6.3, offset, offset, detail::TableSymmetry::None, weight, full);
+        detail::fillTable(6.3, offset, offset, detail::TableSymmetry::Octant, weight, octant);
+        detail::fillTable(6.3, offset, offset, detail::TableSymmetry::Quadrant, weight, quadrant);
+        ASSERT_EQ(octant.radius, full.radius);
+        ASSERT_EQ(quadrant.radius, full.radius);
+        for (int dy = -full.radius; dy <= full.radius; ++dy)
+            for (int dx = -full.radius; dx <= full.radius; ++dx) {
+                EXPECT_NEAR(octant.at(dx, dy), full.at(dx, dy), 1e-6f * std::max(1.0f, full.at(dx, dy)))
+                    << offset << ": " << dx << "," << dy;
+                EXPECT_NEAR(quadrant.at(dx, dy), full.at(dx, dy), 1e-6f * std::max(1.0f, full.at(dx, dy)))
+                    << offset << ": " << dx << "," << dy;
+            }
+    }
 }
 
 TEST(PsfLommel, TablesMatchTheFineShellSeriesIntegration)

@@ -76,25 +76,28 @@ void makePointTable(PsfTable& table)
     table.weights[0] = 1.0f;
 }
 
-void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
+void fillTable(double support_px, double offsetX_px, double offsetY_px, TableSymmetry symmetry,
                const std::function<double(const Rect&)>& pixelWeight, PsfTable& table)
 {
     table.resize(tableRadiusFor(support_px, offsetX_px, offsetY_px));
     const int radius = table.radius, width = table.width();
+    const bool mirror = symmetry != TableSymmetry::None && offsetX_px == 0.0 && offsetY_px == 0.0;
+    const bool transpose = symmetry == TableSymmetry::Octant && offsetX_px == offsetY_px;
     const auto set = [&](int dx, int dy, float weight) {
         table.weights[size_t(dy + radius) * size_t(width) + size_t(dx + radius)] = weight;
+        if (mirror) {
+            table.weights[size_t(dy + radius) * size_t(width) + size_t(-dx + radius)] = weight;
+            table.weights[size_t(-dy + radius) * size_t(width) + size_t(dx + radius)] = weight;
+            table.weights[size_t(-dy + radius) * size_t(width) + size_t(-dx + radius)] = weight;
+        }
     };
-    const bool mirror = quadrantSymmetric && offsetX_px == 0.0 && offsetY_px == 0.0;
     const int first = mirror ? 0 : -radius;
     for (int dy = first; dy <= radius; ++dy)
-        for (int dx = first; dx <= radius; ++dx) {
+        for (int dx = transpose ? std::max(first, dy) : first; dx <= radius; ++dx) {
             const float weight = float(pixelWeight(pixelRect(dx, dy, offsetX_px, offsetY_px)));
             set(dx, dy, weight);
-            if (mirror) {
-                set(-dx, dy, weight);
-                set(dx, -dy, weight);
-                set(-dx, -dy, weight);
-            }
+            if (transpose)
+                set(dy, dx, weight);
         }
 }
 

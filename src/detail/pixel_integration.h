@@ -41,9 +41,14 @@ inline double pointIntensity(double x_px, double y_px) { return x_px == 0.0 && y
 /// table ← a single pixel of weight 1: the limit of every geometric PSF as its circle of confusion shrinks.
 void makePointTable(PsfTable& table);
 
-/// table ← pixelWeight(pixelRect(dx, dy, …)) for every pixel within the support. With `quadrantSymmetric` and
-/// a zero offset only the quadrant dx, dy ≥ 0 is evaluated and mirrored into the other three (§3.2).
-void fillTable(double support_px, double offsetX_px, double offsetY_px, bool quadrantSymmetric,
+/// What a kernel's pixel weights may be mirrored by: none; x → −x and y → −y (about a zero offset); those and
+/// x ↔ y too (about equal offsets), as a round kernel on square pixels allows.
+enum class TableSymmetry { None, Quadrant, Octant };
+
+/// table ← pixelWeight(pixelRect(dx, dy, …)) for every pixel within the support. Only the pixels the symmetry
+/// does not give are evaluated (§3.2): with Quadrant and a zero offset the quadrant dx, dy ≥ 0; with Octant
+/// and equal offsets also only dx ≥ dy — a round PSF's table, the costliest to integrate, in an eighth.
+void fillTable(double support_px, double offsetX_px, double offsetY_px, TableSymmetry symmetry,
                const std::function<double(const Rect&)>& pixelWeight, PsfTable& table);
 
 /// ∫∫_rect I(√(x² + y²)) dx dy for the profile I: eq. 23's h = ∫ I(r) dA_rect(r), where A_rect(r) is the exact

@@ -29,7 +29,8 @@ void RadialPsf::integrateOverPixels(double cocRadius_px, double offsetX_px, doub
     const auto pixelWeight = [&](const Rect& pixel) {
         return aspect_ * integrateProfileOverRect(*shells, unstretched(pixel, aspect_));
     };
-    fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px, true, pixelWeight, table);
+    fillTable(supportRadius_px(cocRadius_px), offsetX_px, offsetY_px,
+              aspect_ == 1.0 ? TableSymmetry::Octant : TableSymmetry::Quadrant, pixelWeight, table);
 }
 
 std::shared_ptr<const RadialProfile> RadialPsf::cachedProfile(double cocRadius_px) const

@@ -1,6 +1,5 @@
 // Everything that touches OpenVDB: reading and listing grids, the per-thread probes (VolumeRayIntersector for
 // the active spans, BoxSampler for trilinear values), the light-transmittance cache and writing generated fog.
-#include "detail/parallel.h"
 #include "vdb/fog_grids.h"
 
 #include <algorithm>
@@ -14,6 +13,8 @@
 #include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/RayIntersector.h>
 #include <openvdb/tree/LeafManager.h>
+
+#include "detail/parallel.h"
 
 namespace focus::detail {
 
