@@ -95,6 +95,9 @@ struct Command {
     std::string help;        ///< one line
     std::vector<std::pair<std::string, std::string>> modifiers;  ///< key, help; others are rejected
     Run run;
+    /// A pass over whole frames (defocus, refocus, render…): focustool then runs on huge pages (huge_pages.h),
+    /// which such a pass's hundreds of MB of fresh memory repay, where a --lensinfo would only pay the restart.
+    bool wholeFrame = false;
 };
 
 class CommandRegistry {

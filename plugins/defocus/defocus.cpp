@@ -293,6 +293,6 @@ bool runDefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<
 focus::CommandRegistrar defocusCommand{focus::Command{
     "--defocus", "", 0, "Refocus the top image (RGBA + depth, or deep) through --lens, or the lens in its header",
     kDefocusModifiers,
-    runDefocus}};
+    runDefocus, /*wholeFrame=*/true}};
 
 }  // namespace

@@ -90,6 +90,6 @@ focus::CommandRegistrar freqmapCommand{focus::Command{
     "--freqmap", "", 0,
     "Replace the top image (RGBA + depth) by its frequency maps through the --lens: bandwidth, density, "
     "lensvariance, lenssamples (Soler et al. 2009)",
-    kFreqmapModifiers, runFreqmap}};
+    kFreqmapModifiers, runFreqmap, /*wholeFrame=*/true}};
 
 }  // namespace

@@ -80,6 +80,6 @@ focus::CommandRegistrar refocusCommand{focus::Command{
     "--refocus", "", 0,
     "Refocus the top image (deep, or flat with depth) by marching thin-lens rays through it, through --lens or "
     "the lens in its header",
-    kRefocusModifiers, runRefocus}};
+    kRefocusModifiers, runRefocus, /*wholeFrame=*/true}};
 
 }  // namespace

@@ -131,6 +131,6 @@ focus::CommandRegistrar renderCommand{focus::Command{
      {"hits", "deep: visible (default; rays stop once opaque) or all (every shape, hidden ones too)"},
      {"spp", "thinlens: rays per pixel over film pixel and lens (default 64)"},
      {"seed", "the sample patterns' seed (default 0); renders are deterministic"}},
-    renderScene}};
+    renderScene, /*wholeFrame=*/true}};
 
 }  // namespace

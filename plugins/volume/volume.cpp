@@ -138,7 +138,7 @@ focus::CommandRegistrar vdbDeepCommand{focus::Command{
      {"step", "march step, scene units (default half a voxel)"},
      {"maxalpha", "largest alpha of a deep sample (default 0.25)"},
      {"thickness", "largest depth range of a deep sample, scene units (default 8 steps)"}},
-    vdbDeep}};
+    vdbDeep, /*wholeFrame=*/true}};
 
 focus::CommandRegistrar makeFogCommand{focus::Command{
     "--makefog", "FILE", 1, "Write a procedural fog volume (a noisy puff or a uniform box) as an OpenVDB file",

@@ -370,10 +370,6 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
     const KernelIndex index(*job.groups, layout, mergedLevels);
     const TileGrid grid(job.window);
     std::vector<std::vector<float>> runningStorage(size_t(grid.count()));
-    // The tiles' pages first touched by the threads together, not faulted in one by one by this one.
-    OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
-        runningStorage[size_t(i)].resize(size_t(partIn(grid.tile(int(i)), job.region).npixels()) * layout.planes);
-    }, parallelItems(job.nthreads));
     std::vector<Band> running;  // per tile, its part in the region (maybe none)
     running.reserve(size_t(grid.count()));
     for (int i = 0; i < grid.count(); ++i)

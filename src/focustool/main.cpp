@@ -16,6 +16,8 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -102,15 +104,15 @@ void installSignalHandlers()
     std::signal(SIGXFSZ, SIG_IGN);
 }
 
-/// Whether the command line runs a whole-frame pass (defocus, refocus, render, frequency maps, volumes): the
-/// jobs whose hundreds of MB of fresh memory huge pages serve better, well worth a second start-up (~0.3 s
-/// here, mostly the dynamic loader) that a --lensinfo or an -i … -o copy would only pay for.
-bool runsWholeFramePass(int argc, const char** argv)
+/// Whether the command line names a command that passes over whole frames (Command::wholeFrame).
+bool runsWholeFramePass(int argc, const char** argv, const focus::CommandRegistry& registry)
 {
-    for (int i = 1; i < argc; ++i)
-        for (const char* command : {"--defocus", "--refocus", "--render", "--freqmap", "--vdbdeep"})
-            if (OIIO::Strutil::starts_with(argv[i], command))
-                return true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        const focus::Command* command = registry.find(word.substr(0, word.find(':')));
+        if (command && command->wholeFrame)
+            return true;
+    }
     return false;
 }
 
@@ -118,14 +120,16 @@ bool runsWholeFramePass(int argc, const char** argv)
 
 int main(int argc, const char** argv)
 {
-    if (runsWholeFramePass(argc, argv))
-        focus::reexecWithHugePages(const_cast<char* const*>(argv));
     installSignalHandlers();
     focus::Session session(std::cout, std::cerr);
     auto& registry = focus::CommandRegistry::global();
-    if (const char* path = std::getenv("FOCUS_PLUGIN_PATH"))
-        for (const std::string& problem : focus::loadPlugins(path, registry))
-            std::cerr << "focustool: warning: " << problem << "\n";
+    const char* pluginPath = std::getenv("FOCUS_PLUGIN_PATH");
+    const std::vector<std::string> pluginProblems =
+        pluginPath ? focus::loadPlugins(pluginPath, registry) : std::vector<std::string>{};
+    if (runsWholeFramePass(argc, argv, registry))  // before any warning: the run it starts prints them
+        focus::reexecWithHugePages(const_cast<char* const*>(argv));
+    for (const std::string& problem : pluginProblems)
+        std::cerr << "focustool: warning: " << problem << "\n";
 
     OIIO::ArgParse ap;
     ap.intro("focustool -- a real camera's depth of field for rendered images\n"
