@@ -53,6 +53,8 @@ public:
 
     /// The split samples of pixel (x, y) appended to `out` (channels per sample); their count.
     int split(int x, int y, std::vector<float>& out) const;
+    /// Pixel (x, y)'s samples as they are, appended to `out`; their count.
+    int keep(int x, int y, std::vector<float>& out) const;
 
 private:
     /// The pixel's sample when it holds exactly one, opaque; {nullptr} otherwise.
@@ -141,18 +143,21 @@ void EdgeSplitter::writeSplit(const float* c, const Side& same, const Side& fart
     farSample[z_] = farSample[z_ + 1] = farther.depth;
 }
 
+int EdgeSplitter::keep(int x, int y, std::vector<float>& out) const
+{
+    const int64_t p = samples_.pixelindex(x, y, 0);
+    const int n = deep_.samples(p);
+    if (n > 0) {
+        const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
+        out.insert(out.end(), v, v + size_t(n) * size_t(channels_));
+    }
+    return n;
+}
+
 int EdgeSplitter::split(int x, int y, std::vector<float>& out) const
 {
     const Neighbour centre = opaqueSample(x, y);
-    const int64_t p = samples_.pixelindex(x, y, 0);
-    auto keep = [&]() {
-        const int n = deep_.samples(p);
-        if (n > 0) {
-            const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
-            out.insert(out.end(), v, v + size_t(n) * size_t(channels_));
-        }
-        return n;
-    };
+    const auto keep = [&]() { return this->keep(x, y, out); };
     if (!centre.values)
         return keep();
     Side same, farther;
@@ -179,7 +184,7 @@ int EdgeSplitter::split(int x, int y, std::vector<float>& out) const
 }  // namespace
 
 long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel,
-                          int nthreads)
+                          int nthreads, OIIO::ROI region)
 {
     const OIIO::ROI roi = samples.roi();
     const int channels = samples.nchannels();
@@ -188,8 +193,11 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
     std::vector<unsigned> counts(roi.npixels());
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
         const size_t r = size_t(y - roi.ybegin);
-        for (int x = roi.xbegin; x < roi.xend; ++x)
-            counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] = unsigned(splitter.split(x, int(y), rows[r]));
+        for (int x = roi.xbegin; x < roi.xend; ++x) {
+            const bool splits = !region.defined() || region.contains(x, int(y));
+            counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] =
+                unsigned(splits ? splitter.split(x, int(y), rows[r]) : splitter.keep(x, int(y), rows[r]));
+        }
     }, parallelItems(nthreads));
     const long long split = std::count(counts.begin(), counts.end(), 2u);
     if (split == 0)

@@ -16,9 +16,9 @@ namespace focus::detail {
 /// that has opaque 8-neighbours two or more slabs farther, and whose colour lies between its own side's and the
 /// far side's mean colours, split into a partial near sample over an opaque far one at the far side's mean
 /// depth. (Renderers give an edge pixel the nearest depth or the centre ray's, so a pixel is taken to lie on the
-/// side its depth says, mixed only when nearer than its neighbours.) Returns the number of pixels split.
-/// Deterministic for any nthreads.
+/// side its depth says, mixed only when nearer than its neighbours.) Only the pixels of `region` (default: all)
+/// are split; the others are neighbours. Returns the number of pixels split. Deterministic for any nthreads.
 long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const SlabScale& slabs, int alphaChannel,
-                          int nthreads);
+                          int nthreads, OIIO::ROI region = {});
 
 }  // namespace focus::detail

@@ -13,19 +13,6 @@ namespace focus::detail {
 
 namespace {
 
-/// What one row of samples yields, before the fragments are sorted into their slabs.
-struct RowFragments {
-    struct Entry {
-        int32_t slab, x;
-        float radius_px;
-    };
-    std::vector<Entry> entries;
-    std::vector<float> values;  ///< channels per entry
-    std::vector<uint32_t> unknownCounts, transmittanceCounts;  ///< per pixel
-    std::vector<UnknownSlabs> unknown;
-    std::vector<SlabTransmittance> transmittance;
-};
-
 /// The pixel's samples with every volume sample cut where slabs meet, so that each lies in one slab: `deep`'s
 /// own pixel when none needs cutting, else a cut copy in `work`.
 const OIIO::DeepData& slabAlignedPixel(const OIIO::DeepData& deep, int64_t& pixel, const FragmentSettings& settings,
@@ -56,54 +43,141 @@ bool inFocus(const FragmentSettings& settings, double depth)
     return depth >= settings.depthOfFieldNear && depth <= settings.depthOfFieldFar;
 }
 
-/// Appends the fragments of one pixel's samples, each weighted by the transmittance of the samples before it in
-/// its slab, and the pixel's record: its unknown slabs and the transmittance after each of its slabs.
-void pixelFragments(const OIIO::DeepData& deep, int64_t pixel, int x, const FragmentSettings& settings,
-                    RowFragments& row)
+/// One pixel's working arrays, kept between pixels.
+struct PixelScratch {
+    std::vector<double> depth, radius;
+    std::vector<int> slabOf;
+    std::vector<float> transmittance, values;
+};
+
+/// Hands `sink` the fragments of one pixel's samples, each weighted by the transmittance of the samples before
+/// it in its slab (sink.fragment(slab, radius, values)), and the pixel's record: its unknown slabs
+/// (sink.unknown) and how much is uncovered after each of its slabs (sink.uncovered(slab, fraction)).
+template <class Sink>
+void pixelFragments(const OIIO::DeepData& deep, int64_t pixel, const FragmentSettings& settings, PixelScratch& w,
+                    Sink& sink)
 {
     const FragmentChannels& ch = settings.channels;
     const int zc = deep.Z_channel(), zbc = deep.Zback_channel(), n = deep.samples(pixel);
-    std::vector<double> depth(static_cast<size_t>(n)), radius(static_cast<size_t>(n));
-    std::vector<int> slabOf(static_cast<size_t>(n));
+    w.depth.resize(size_t(n)), w.radius.resize(size_t(n)), w.slabOf.resize(size_t(n));
     for (int s = 0; s < n; ++s) {
         const float z = deep.deep_value(pixel, zc, s), zBack = deep.deep_value(pixel, zbc, s);
-        depth[size_t(s)] = zBack > z && std::isfinite(zBack) ? 0.5 * (double(z) + zBack) : z;  // a volume's middle
-        radius[size_t(s)] = settings.coc->radius_px(depth[size_t(s)]);
-        slabOf[size_t(s)] = settings.slabs->slab(radius[size_t(s)]);
+        w.depth[size_t(s)] = zBack > z && std::isfinite(zBack) ? 0.5 * (double(z) + zBack) : z;  // a volume's middle
+        w.radius[size_t(s)] = settings.coc->radius_px(w.depth[size_t(s)]);
+        w.slabOf[size_t(s)] = settings.slabs->slab(w.radius[size_t(s)]);
     }
-    std::vector<float> transmittance(size_t(ch.count()), 1.0f);  // within the current slab, per alpha channel
-    float uncovered = 1.0f;                                       // by everything so far, main alpha
-    uint32_t unknown = 0, slabsSeen = 0;
+    w.transmittance.assign(size_t(ch.count()), 1.0f);  // within the current slab, per alpha channel
+    w.values.resize(size_t(ch.count()));
+    float uncovered = 1.0f;                              // by everything so far, main alpha
     for (int s = 0; s < n; ++s) {
         const size_t i = size_t(s);
-        if (s > 0 && slabOf[i] != slabOf[i - 1])
-            std::fill(transmittance.begin(), transmittance.end(), 1.0f);
+        if (s > 0 && w.slabOf[i] != w.slabOf[i - 1])
+            std::fill(w.transmittance.begin(), w.transmittance.end(), 1.0f);
         const float alpha = std::clamp(deep.deep_value(pixel, ch.alpha, s), 0.0f, 1.0f);
-        row.entries.push_back({slabOf[i], x, float(radius[i])});
         for (int c = 0; c < ch.colour; ++c)
-            row.values.push_back(transmittance[size_t(ch.alphaOf[size_t(c)])] * deep.deep_value(pixel, c, s));
-        const float seen = transmittance[size_t(ch.alpha)] * alpha;
+            w.values[size_t(c)] = w.transmittance[size_t(ch.alphaOf[size_t(c)])] * deep.deep_value(pixel, c, s);
+        const float seen = w.transmittance[size_t(ch.alpha)] * alpha;
+        size_t extra = size_t(ch.colour);
         if (ch.coc)
-            row.values.push_back(seen * float(2.0 * radius[i]));
+            w.values[extra++] = seen * float(2.0 * w.radius[i]);
         if (ch.matte)
-            row.values.push_back(inFocus(settings, depth[i]) ? seen : 0.0f);
+            w.values[extra++] = inFocus(settings, w.depth[i]) ? seen : 0.0f;
+        sink.fragment(w.slabOf[i], float(w.radius[i]), w.values.data());
         for (int c = 0; c < ch.colour; ++c)
             if (ch.alphaOf[size_t(c)] == c)
-                transmittance[size_t(c)] *= 1.0f - std::clamp(deep.deep_value(pixel, c, s), 0.0f, 1.0f);
+                w.transmittance[size_t(c)] *= 1.0f - std::clamp(deep.deep_value(pixel, c, s), 0.0f, 1.0f);
         uncovered *= 1.0f - alpha;
-        const int32_t next = s + 1 < n ? slabOf[i + 1] : INT32_MAX;
-        if (next != slabOf[i]) {
-            row.transmittance.push_back({slabOf[i], uncovered});
-            ++slabsSeen;
-        }
-        if (alpha >= kOpaqueAlpha && next > slabOf[i] + 1) {
-            row.unknown.push_back({slabOf[i], next});
-            ++unknown;
-        }
+        const int32_t next = s + 1 < n ? w.slabOf[i + 1] : INT32_MAX;
+        if (next != w.slabOf[i])
+            sink.uncovered(w.slabOf[i], uncovered);
+        if (alpha >= kOpaqueAlpha && next > w.slabOf[i] + 1)
+            sink.unknown({w.slabOf[i], next});
     }
-    row.unknownCounts.push_back(unknown);
-    row.transmittanceCounts.push_back(slabsSeen);
 }
+
+/// Every pixel of a band's own rows, its samples aligned to the slabs: visit(y, x, aligned deep, its pixel).
+template <class Visit>
+void forEachBandPixel(const OIIO::ImageBuf& samples, int ybegin, int yend, const FragmentSettings& settings,
+                      Visit&& visit)
+{
+    const OIIO::DeepData& deep = *samples.deepdata();
+    OIIO::DeepData work;
+    work.init(1, deep.channels(), deep.all_channeltypes(), samples.spec().channelnames);
+    for (int y = ybegin; y < yend; ++y)
+        for (int x = samples.xbegin(); x < samples.xend(); ++x) {
+            int64_t pixel = samples.pixelindex(x, y, 0);
+            const OIIO::DeepData& aligned = slabAlignedPixel(deep, pixel, settings, work);
+            visit(y, x, aligned, pixel);
+        }
+}
+
+size_t pixelOf(const OIIO::ROI& window, int x, int y)
+{
+    return size_t(y - window.ybegin) * size_t(window.width()) + size_t(x - window.xbegin);
+}
+
+/// The circles of a band's own rows: the |radius| of every sample's front and back.
+RadiusRange bandRadii(const OIIO::ImageBuf& samples, int ybegin, int yend, const DepthCoc& coc)
+{
+    const OIIO::DeepData& deep = *samples.deepdata();
+    const int zc = deep.Z_channel(), zbc = deep.Zback_channel();
+    RadiusRange range{INFINITY, 0.0};
+    for (int y = ybegin; y < yend; ++y)
+        for (int x = samples.xbegin(); x < samples.xend(); ++x) {
+            const int64_t p = samples.pixelindex(x, y, 0);
+            for (int s = 0; s < deep.samples(p); ++s)
+                for (int c : {zc, zbc}) {
+                    const double r = std::abs(coc.radius_px(deep.deep_value(p, c, s)));
+                    range.min_px = std::min(range.min_px, r);
+                    range.max_px = std::max(range.max_px, r);
+                }
+        }
+    return range;
+}
+
+/// The census of one pixel: its fragments tallied in its row's (slab, count) list, its unknown slabs counted,
+/// the slab from which on it is mostly hidden.
+struct CensusSink {
+    std::vector<std::pair<int32_t, uint32_t>>& row;
+    uint32_t& unknownCount;
+    int32_t& hiddenBehind;
+
+    void fragment(int32_t slab, float, const float*)
+    {
+        auto it = std::find_if(row.begin(), row.end(), [&](const auto& entry) { return entry.first == slab; });
+        if (it == row.end())
+            row.emplace_back(slab, 0u), it = row.end() - 1;
+        ++it->second;
+    }
+    void unknown(const UnknownSlabs&) { ++unknownCount; }
+    void uncovered(int32_t slab, float fraction)
+    {
+        if (fraction < kMostlySeen && hiddenBehind == INT32_MAX)
+            hiddenBehind = slab;
+    }
+};
+
+/// Where one pixel's fragments and unknown slabs are written: each slab's next place in the row, the pixel's
+/// range of records.
+struct WriteSink {
+    FragmentField& field;
+    std::vector<uint32_t>& next;  ///< per slab
+    int x;
+    uint32_t record;
+
+    void fragment(int32_t slab, float radius_px, const float* values)
+    {
+        const size_t i = size_t(slab - field.slabs.front().slab);
+        SlabFragments& s = field.slabs[i];
+        const uint32_t f = next[i]++;
+        const size_t channels = size_t(field.channels.count());
+        s.x[f] = x;
+        s.radius_px[f] = radius_px;
+        std::copy_n(values, channels, &s.values[size_t(f) * channels]);
+    }
+    void unknown(const UnknownSlabs& slabs) { field.unknownSlabs[record++] = slabs; }
+    void uncovered(int32_t, float) {}
+};
 
 OIIO::ROI paddedWindow(const OIIO::ROI& samples, const OIIO::ROI& display, int padding)
 {
@@ -112,44 +186,23 @@ OIIO::ROI paddedWindow(const OIIO::ROI& samples, const OIIO::ROI& display, int p
     return w;
 }
 
-/// The rows' per-pixel records joined into one frame-wide list and its per-pixel starts (a prefix sum), each row
-/// copied by its own task into storage allocated once.
-template <class Record>
-void joinRows(const std::vector<RowFragments>& rows, std::vector<uint32_t> RowFragments::*counts,
-              std::vector<Record> RowFragments::*records, std::vector<uint32_t>& start, std::vector<Record>& all,
-              int nthreads)
+/// The slabs' storage, allocated once from the census: per slab its row starts and room for its fragments.
+void allocateSlabs(const FragmentCensus& census, FragmentField& field, int nthreads)
 {
-    std::vector<size_t> firstPixel(rows.size() + 1, 0), firstRecord(rows.size() + 1, 0);
-    for (size_t r = 0; r < rows.size(); ++r) {
-        firstPixel[r + 1] = firstPixel[r] + (rows[r].*counts).size();
-        firstRecord[r + 1] = firstRecord[r] + (rows[r].*records).size();
-    }
-    start.resize(firstPixel.back() + 1);
-    all.resize(firstRecord.back());
-    start[0] = 0;
-    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t r) {
-        uint32_t next = uint32_t(firstRecord[size_t(r)]);
-        const std::vector<uint32_t>& n = rows[size_t(r)].*counts;
-        for (size_t p = 0; p < n.size(); ++p)
-            start[firstPixel[size_t(r)] + p + 1] = next += n[p];
-        std::copy((rows[size_t(r)].*records).begin(), (rows[size_t(r)].*records).end(),
-                  all.begin() + std::ptrdiff_t(firstRecord[size_t(r)]));
-    }, parallelItems(nthreads));
-}
-
-/// Fragments per (field row, slab) and the slabs' row starts: a counting sort's first pass, so that the rows can
-/// then be scattered into their slabs in parallel, each fragment written once into storage allocated once.
-void countIntoSlabs(const std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow, int lo,
-                    FragmentField& field, int nthreads)
-{
+    int lo = INT_MAX, hi = INT_MIN;
+    for (const auto& row : census.rowSlabs)
+        for (const auto& [slab, n] : row)
+            lo = std::min(lo, slab), hi = std::max(hi, slab);
+    field.slabs.clear();
+    if (lo > hi)
+        return;
+    field.slabs.resize(size_t(hi - lo + 1));
     const size_t S = field.slabs.size(), R = size_t(field.window.height());
     std::vector<uint32_t> counts(R * S, 0);
-    const int rowOffset = samplesWindow.ybegin - field.window.ybegin;
-    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t y) {
-        uint32_t* row = &counts[size_t(y + rowOffset) * S];
-        for (const RowFragments::Entry& e : rows[size_t(y)].entries)
-            ++row[size_t(e.slab - lo)];
-    }, parallelItems(nthreads));
+    const size_t rowOffset = size_t(field.samplesWindow.ybegin - field.window.ybegin);
+    for (size_t y = 0; y < census.rowSlabs.size(); ++y)
+        for (const auto& [slab, n] : census.rowSlabs[y])
+            counts[(y + rowOffset) * S + size_t(slab - lo)] = n;
     const int channels = field.channels.count();
     OIIO::parallel_for(int64_t(0), int64_t(S), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
@@ -168,33 +221,18 @@ void countIntoSlabs(const std::vector<RowFragments>& rows, const OIIO::ROI& samp
     }, parallelItems(nthreads));
 }
 
-/// Sorts the rows' fragments into their slabs, rows in order and x increasing within a row.
-void gatherSlabs(std::vector<RowFragments>& rows, const OIIO::ROI& samplesWindow, FragmentField& field, int nthreads)
+/// The pixels' unknown-slab ranges: the census's counts summed into starts, in place.
+void allocateRecords(FragmentCensus& census, FragmentField& field)
 {
-    int lo = INT_MAX, hi = INT_MIN;
-    for (RowFragments& row : rows)
-        for (const RowFragments::Entry& e : row.entries)
-            lo = std::min(lo, e.slab), hi = std::max(hi, e.slab);
-    field.slabs.clear();
-    if (lo > hi)
-        return;
-    field.slabs.resize(size_t(hi - lo + 1));
-    countIntoSlabs(rows, samplesWindow, lo, field, nthreads);
-    const int channels = field.channels.count();
-    const size_t rowOffset = size_t(samplesWindow.ybegin - field.window.ybegin);
-    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t y) {
-        const RowFragments& row = rows[size_t(y)];
-        std::vector<uint32_t> next(field.slabs.size());
-        for (size_t i = 0; i < next.size(); ++i)
-            next[i] = field.slabs[i].rowStart[size_t(y) + rowOffset];
-        for (size_t e = 0; e < row.entries.size(); ++e) {
-            SlabFragments& slab = field.slabs[size_t(row.entries[e].slab - lo)];
-            const uint32_t f = next[size_t(row.entries[e].slab - lo)]++;
-            slab.x[f] = row.entries[e].x;
-            slab.radius_px[f] = row.entries[e].radius_px;
-            std::copy_n(&row.values[e * size_t(channels)], channels, &slab.values[size_t(f) * size_t(channels)]);
-        }
-    }, parallelItems(nthreads));
+    field.unknownStart = std::move(census.unknownCounts);
+    for (size_t p = 1; p < field.unknownStart.size(); ++p)
+        field.unknownStart[p] += field.unknownStart[p - 1];
+    field.unknownSlabs.resize(field.unknownStart.empty() ? 0 : field.unknownStart.back());
+    field.hiddenBehind = std::move(census.hiddenBehind);
+}
+
+void finishSlabs(FragmentField& field, int nthreads)
+{
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
         for (float r : slab.radius_px)
@@ -218,45 +256,81 @@ bool FragmentField::unknown(int slab, int x, int y) const
     return !displayWindow.contains(x, y);
 }
 
-float FragmentField::seen(int slab, int x, int y) const
+bool FragmentField::mostlySeen(int slab, int x, int y) const
 {
-    if (!samplesWindow.contains(x, y))
-        return 1.0f;
-    const size_t p = samplePixel(x, y);
-    float uncovered = 1.0f;
-    for (uint32_t i = transmittanceStart[p]; i < transmittanceStart[p + 1] && transmittance[i].slab < slab; ++i)
-        uncovered = transmittance[i].after;
-    return uncovered;
+    return !samplesWindow.contains(x, y) || slab <= hiddenBehind[samplePixel(x, y)];
 }
 
-void buildFragments(const OIIO::ImageBuf& samples, const FragmentSettings& settings, FragmentField& field,
-                    int nthreads)
+void FragmentField::releaseRecords()
+{
+    unknownStart = {};
+    unknownSlabs = {};
+    hiddenBehind = {};
+}
+
+bool countFragments(const SampleBands& bands, const FragmentSettings& settings, FragmentCensus& census,
+                    int nthreads, std::string& error)
+{
+    const OIIO::ROI& window = bands.window();
+    census = FragmentCensus{};
+    census.rowSlabs.resize(size_t(window.height()));
+    census.unknownCounts.assign(window.npixels() + 1, 0);
+    census.hiddenBehind.assign(window.npixels(), INT32_MAX);
+    std::vector<RadiusRange> bandRange(size_t(window.height()), RadiusRange{INFINITY, 0.0});
+    const auto count = [&](const OIIO::ImageBuf& samples, int ybegin, int yend) {
+        bandRange[size_t(ybegin - window.ybegin)] = bandRadii(samples, ybegin, yend, *settings.coc);
+        PixelScratch scratch;
+        forEachBandPixel(samples, ybegin, yend, settings, [&](int y, int x, const OIIO::DeepData& deep, int64_t p) {
+            const size_t pixel = pixelOf(window, x, y);
+            CensusSink sink{census.rowSlabs[size_t(y - window.ybegin)], census.unknownCounts[pixel + 1],
+                            census.hiddenBehind[pixel]};
+            pixelFragments(deep, p, settings, scratch, sink);
+        });
+    };
+    if (!bands.forEach(count, nthreads, error, &census.samples))
+        return false;
+    RadiusRange& radii = census.radii;
+    radii = {INFINITY, 0.0};
+    for (const RadiusRange& band : bandRange)
+        radii.min_px = std::min(radii.min_px, band.min_px), radii.max_px = std::max(radii.max_px, band.max_px);
+    if (!std::isfinite(radii.min_px))
+        radii.min_px = 0.0;
+    return true;
+}
+
+bool buildFragments(const SampleBands& bands, const FragmentSettings& settings, FragmentCensus&& census,
+                    int padding, FragmentField& field, int nthreads, std::string& error)
 {
     field = FragmentField{};
-    field.samplesWindow = samples.roi();
-    field.displayWindow = samples.roi_full();
-    field.samplesWindow.chbegin = field.displayWindow.chbegin = 0;
-    field.samplesWindow.chend = field.displayWindow.chend = 1;
-    field.window = paddedWindow(field.samplesWindow, field.displayWindow, settings.padding);
+    field.samplesWindow = bands.window();
+    field.displayWindow = bands.spec().roi_full();
+    field.displayWindow.chbegin = 0, field.displayWindow.chend = 1;
+    field.window = paddedWindow(field.samplesWindow, field.displayWindow, padding);
     field.supersample = settings.supersample;
     field.channels = settings.channels;
-    const OIIO::DeepData& deep = *samples.deepdata();
-    std::vector<RowFragments> rows(size_t(field.samplesWindow.height()));
-    OIIO::parallel_for(int64_t(field.samplesWindow.ybegin), int64_t(field.samplesWindow.yend), [&](int64_t y) {
-        RowFragments& row = rows[size_t(y - field.samplesWindow.ybegin)];
-        OIIO::DeepData work;
-        work.init(1, deep.channels(), deep.all_channeltypes(), samples.spec().channelnames);
-        for (int x = field.samplesWindow.xbegin; x < field.samplesWindow.xend; ++x) {
-            int64_t pixel = samples.pixelindex(x, int(y), 0);
-            const OIIO::DeepData& aligned = slabAlignedPixel(deep, pixel, settings, work);
-            pixelFragments(aligned, pixel, x, settings, row);
-        }
-    }, parallelItems(nthreads));
-    joinRows(rows, &RowFragments::unknownCounts, &RowFragments::unknown, field.unknownStart, field.unknownSlabs,
-             nthreads);
-    joinRows(rows, &RowFragments::transmittanceCounts, &RowFragments::transmittance, field.transmittanceStart,
-             field.transmittance, nthreads);
-    gatherSlabs(rows, field.samplesWindow, field, nthreads);
+    allocateSlabs(census, field, nthreads);
+    allocateRecords(census, field);
+    if (field.slabs.empty())
+        return true;
+    const size_t rowOffset = size_t(field.samplesWindow.ybegin - field.window.ybegin);
+    const auto write = [&](const OIIO::ImageBuf& samples, int ybegin, int yend) {
+        std::vector<uint32_t> next(field.slabs.size());
+        PixelScratch scratch;
+        int row = INT_MIN;
+        forEachBandPixel(samples, ybegin, yend, settings, [&](int y, int x, const OIIO::DeepData& deep, int64_t p) {
+            if (y != row) {
+                row = y;
+                for (size_t i = 0; i < next.size(); ++i)
+                    next[i] = field.slabs[i].rowStart[size_t(y - field.samplesWindow.ybegin) + rowOffset];
+            }
+            WriteSink sink{field, next, x, field.unknownStart[pixelOf(field.samplesWindow, x, y)]};
+            pixelFragments(deep, p, settings, scratch, sink);
+        });
+    };
+    if (!bands.forEach(write, nthreads, error))
+        return false;
+    finishSlabs(field, nthreads);
+    return true;
 }
 
 }  // namespace focus::detail

@@ -7,8 +7,11 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "detail/sample_bands.h"
 #include "detail/scatter.h"
 #include "detail/slabs.h"
 
@@ -38,11 +41,9 @@ struct UnknownSlabs {
     int32_t after, before;
 };
 
-/// How much of a pixel its samples up to and including slab `slab` leave uncovered (main alpha).
-struct SlabTransmittance {
-    int32_t slab;
-    float after;
-};
+/// A slab counts as seen at a pixel while at least this much of the pixel is uncovered in front of it: a
+/// sliver of background beside an edge is one or two rays, too noisy to continue a surface from.
+constexpr float kMostlySeen = 0.5f;
 
 /// The values every fragment carries: the samples' colour and alpha channels, then the optional visualisation
 /// channels (signed CoC diameter and in-focus matte, premultiplied by alpha like colour).
@@ -62,19 +63,22 @@ struct FragmentField {
     int supersample = 1;
     FragmentChannels channels;
     std::vector<SlabFragments> slabs;  ///< front to back, consecutive slab numbers
-    /// Per pixel of samplesWindow (row-major), the ranges in unknownSlabs that hold its unknown slabs and in
-    /// transmittance its slabs' transmittances, front to back.
-    std::vector<uint32_t> unknownStart, transmittanceStart;
+    /// Per pixel of samplesWindow (row-major): the range in unknownSlabs that holds its unknown slabs, front to
+    /// back, and the slab from which on less than kMostlySeen of it is uncovered in front (INT32_MAX: none).
+    /// What the in-fill asks; released after it (releaseRecords).
+    std::vector<uint32_t> unknownStart;
     std::vector<UnknownSlabs> unknownSlabs;
-    std::vector<SlabTransmittance> transmittance;
+    std::vector<int32_t> hiddenBehind;
     long long fragments = 0, fills = 0;
 
     /// Whether slab `slab` is unknown at input pixel (x, y): outside the samples and the display window every
     /// slab is; inside the samples, the pixel's record says.
     bool unknown(int slab, int x, int y) const;
-    /// The fraction of input pixel (x, y) that its samples in front of slab `slab` leave uncovered: how much of
-    /// what the slab holds there was seen (1 outside the samples).
-    float seen(int slab, int x, int y) const;
+    /// Whether at least kMostlySeen of input pixel (x, y) is uncovered by its samples in front of slab `slab`
+    /// (always outside the samples).
+    bool mostlySeen(int slab, int x, int y) const;
+    /// Frees the per-pixel records.
+    void releaseRecords();
 
 private:
     size_t samplePixel(int x, int y) const
@@ -88,14 +92,33 @@ struct FragmentSettings {
     const SlabScale* slabs = nullptr;
     FragmentChannels channels;
     double depthOfFieldNear = 0.0, depthOfFieldFar = 0.0;  ///< scene units: the matte's in-focus depths
-    int padding = 0;                                         ///< input pixels around samples and display window
     int supersample = 1;
 };
 
-/// field ← the fragments of `samples` (a tidy deep image from toDeepSamples: colour channels, then Z, ZBack).
-/// Volume samples are first split where slabs meet (alpha 1 − (1 − α)^x inside, OIIO's split). Deterministic
-/// for any nthreads.
-void buildFragments(const OIIO::ImageBuf& samples, const FragmentSettings& settings, FragmentField& field,
-                    int nthreads);
+/// The |CoC radius| range of the samples' fronts and backs: the span the banks' ladders must cover.
+struct RadiusRange {
+    double min_px = 0.0, max_px = 0.0;
+};
+
+/// What the first pass over the samples finds: their circles, and how many fragments each (row, slab) and how
+/// many unknown slabs each pixel will hold, so that the second writes them straight into storage allocated once.
+struct FragmentCensus {
+    RadiusRange radii;
+    BandStats samples;
+    std::vector<std::vector<std::pair<int32_t, uint32_t>>> rowSlabs;  ///< per samples row: (slab, fragments)
+    std::vector<uint32_t> unknownCounts;                                ///< per samples pixel, from index 1
+    std::vector<int32_t> hiddenBehind;                                  ///< as FragmentField's
+};
+
+/// census ← the first pass over `bands` (tidy deep samples from toDeepSamples: colour channels, then Z, ZBack).
+/// False with `error` when the samples cannot be made.
+bool countFragments(const SampleBands& bands, const FragmentSettings& settings, FragmentCensus& census,
+                    int nthreads, std::string& error);
+
+/// field ← the fragments of `bands`, counted by `census`, in slabs over the samples' and display window padded
+/// by `padding` input pixels. Volume samples are first split where slabs meet (alpha 1 − (1 − α)^x inside,
+/// OIIO's split). Deterministic for any nthreads. False with `error`.
+bool buildFragments(const SampleBands& bands, const FragmentSettings& settings, FragmentCensus&& census,
+                    int padding, FragmentField& field, int nthreads, std::string& error);
 
 }  // namespace focus::detail

@@ -14,8 +14,6 @@ namespace {
 
 constexpr int kUnknown = INT_MAX;
 
-/// A pixel's slab counts as a source of the estimate when at least this much of it was seen.
-constexpr float kSeenEnough = 0.5f;
 /// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
 /// cost grows with its square.
 constexpr int kWidestMean_px = 4;
@@ -72,7 +70,7 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
             grid.receives[p] = field.unknown(slab.slab, x, y);
-            grid.knownAt[p] = grid.receives[p] || field.seen(slab.slab, x, y) < kSeenEnough ? kUnknown : 0;
+            grid.knownAt[p] = grid.receives[p] || !field.mostlySeen(slab.slab, x, y) ? kUnknown : 0;
         }
         const size_t row = size_t(y - field.window.ybegin);
         for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
@@ -195,52 +193,77 @@ bool isFill(const SlabGrid& grid, size_t p)
     return grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p];
 }
 
+/// One element of a merged row: the slab's own fragment `fragment`, or the grid's fill at `pixel` (input x).
+struct MergedPiece {
+    bool fill;
+    uint32_t fragment;
+    size_t pixel;
+    int x;
+};
+
+/// Row `row` of the slab with the grid's fills merged in, in increasing x (a pixel's own fragments before its
+/// fill): visit(place, piece) with place counting from `first`.
+template <class Visit>
+void mergeRow(const FragmentField& field, const SlabGrid& grid, const SlabFragments& slab, int row, uint32_t first,
+              Visit&& visit)
+{
+    uint32_t f = slab.rowStart[size_t(row)], out = first;
+    const uint32_t end = slab.rowStart[size_t(row) + 1];
+    const int y = field.window.ybegin + row;
+    if (y >= grid.window.ybegin && y < grid.window.yend)
+        for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
+            for (; f < end && slab.x[f] <= x; ++f)
+                visit(out++, MergedPiece{false, f, 0, slab.x[f]});
+            if (const size_t p = grid.index(x, y); isFill(grid, p))
+                visit(out++, MergedPiece{true, 0, p, x});
+        }
+    for (; f < end; ++f)
+        visit(out++, MergedPiece{false, f, 0, slab.x[f]});
+}
+
+/// array (`stride` elements per fragment) ← itself with the fills merged in, fill(piece, out) writing a fill's:
+/// one array at a time, so that the merge needs room for one merged array beside the slab, not a second slab.
+template <class T, class Fill>
+void mergeArray(const FragmentField& field, const SlabGrid& grid, const SlabFragments& slab,
+                const std::vector<uint32_t>& mergedStart, std::vector<T>& array, size_t stride, Fill&& fill,
+                int nthreads)
+{
+    std::vector<T> merged(size_t(mergedStart.back()) * stride);
+    OIIO::parallel_for(int64_t(0), int64_t(mergedStart.size() - 1), [&](int64_t row) {
+        mergeRow(field, grid, slab, int(row), mergedStart[size_t(row)], [&](uint32_t out, const MergedPiece& piece) {
+            T* to = &merged[size_t(out) * stride];
+            if (piece.fill)
+                fill(piece, to);
+            else
+                std::copy_n(&array[size_t(piece.fragment) * stride], stride, to);
+        });
+    }, parallelItems(nthreads));
+    array = std::move(merged);
+}
+
 /// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x: the rows' sizes
 /// counted first, so that each row is then written by its own task into storage allocated once.
 void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
 {
     const int C = grid.channels, rows = field.window.height();
-    const auto gridRow = [&](int row) {
-        const int y = field.window.ybegin + row;
-        return y >= grid.window.ybegin && y < grid.window.yend ? y : INT_MIN;
-    };
-    SlabFragments merged;
-    merged.slab = slab.slab;
-    merged.maxAbsRadius_px = slab.maxAbsRadius_px;
-    merged.rowStart.assign(size_t(rows) + 1, 0);
+    std::vector<uint32_t> start(size_t(rows) + 1, 0);
     OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
-        uint32_t fills = 0;
-        if (const int y = gridRow(int(row)); y != INT_MIN)
-            for (int x = grid.window.xbegin; x < grid.window.xend; ++x)
-                fills += isFill(grid, grid.index(x, y));
-        merged.rowStart[size_t(row) + 1] = slab.rowStart[size_t(row) + 1] - slab.rowStart[size_t(row)] + fills;
+        uint32_t n = 0;
+        mergeRow(field, grid, slab, int(row), 0, [&](uint32_t, const MergedPiece&) { ++n; });
+        start[size_t(row) + 1] = n;
     }, parallelItems(nthreads));
     for (int row = 0; row < rows; ++row)
-        merged.rowStart[size_t(row) + 1] += merged.rowStart[size_t(row)];
-    const size_t total = merged.rowStart.back();
-    merged.x.resize(total), merged.radius_px.resize(total), merged.values.resize(total * size_t(C));
-    merged.filled.resize(total);
-    OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
-        uint32_t out = merged.rowStart[size_t(row)], f = slab.rowStart[size_t(row)];
-        const auto put = [&](int x, float radius, const float* values, uint8_t filled) {
-            merged.x[out] = x, merged.radius_px[out] = radius, merged.filled[out] = filled;
-            std::copy_n(values, C, &merged.values[size_t(out) * size_t(C)]);
-            ++out;
-        };
-        const auto keepUpTo = [&](int x) {  // the slab's own fragments left of x
-            for (; f < slab.rowStart[size_t(row) + 1] && slab.x[f] < x; ++f)
-                put(slab.x[f], slab.radius_px[f], &slab.values[size_t(f) * size_t(C)], 0);
-        };
-        if (const int y = gridRow(int(row)); y != INT_MIN)
-            for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
-                keepUpTo(x + 1);
-                const size_t p = grid.index(x, y);
-                if (isFill(grid, p))
-                    put(x, grid.radius[p], &grid.values[p * size_t(C)], 1);
-            }
-        keepUpTo(INT_MAX);
-    }, parallelItems(nthreads));
-    slab = std::move(merged);
+        start[size_t(row) + 1] += start[size_t(row)];
+    mergeArray(field, grid, slab, start, slab.radius_px, 1,
+               [&](const MergedPiece& piece, float* to) { *to = grid.radius[piece.pixel]; }, nthreads);
+    mergeArray(field, grid, slab, start, slab.filled, 1, [](const MergedPiece&, uint8_t* to) { *to = 1; }, nthreads);
+    mergeArray(field, grid, slab, start, slab.values, size_t(C),
+               [&](const MergedPiece& piece, float* to) { std::copy_n(&grid.values[piece.pixel * size_t(C)], C, to); },
+               nthreads);
+    // x last: the walk through the rows reads the slab's own x.
+    mergeArray(field, grid, slab, start, slab.x, 1, [](const MergedPiece& piece, int32_t* to) { *to = piece.x; },
+               nthreads);
+    slab.rowStart = std::move(start);
 }
 
 void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, SlabGrid& grid, int nthreads)
@@ -248,12 +271,14 @@ void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, Slab
     const int s = field.supersample;
     const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
     prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid, nthreads);
-    std::vector<int> queued(grid.knownAt.size(), 0);
-    std::vector<size_t> ring = firstRing(grid, nthreads);
-    for (int step = 1; step <= steps && !ring.empty(); ++step) {
-        fillRing(grid, ring, step, reach, nthreads);
-        ring = nextRing(grid, ring, queued, step);
-    }
+    {
+        std::vector<int> queued(grid.knownAt.size(), 0);
+        std::vector<size_t> ring = firstRing(grid, nthreads);
+        for (int step = 1; step <= steps && !ring.empty(); ++step) {
+            fillRing(grid, ring, step, reach, nthreads);
+            ring = nextRing(grid, ring, queued, step);
+        }
+    }  // the rings' bookkeeping freed before the merge needs its room
     mergeFills(field, grid, slab, nthreads);
 }
 

@@ -9,10 +9,10 @@
 
 #include "detail/channel_groups.h"
 #include "detail/defocus_setup.h"
-#include "detail/edge_split.h"
 #include "detail/fft_layers.h"
 #include "detail/fragments.h"
 #include "detail/infill.h"
+#include "detail/sample_bands.h"
 #include "detail/layer_composite.h"
 #include "detail/parallel.h"
 #include "focus/samples.h"
@@ -20,37 +20,6 @@
 namespace focus::detail {
 
 namespace {
-
-struct RadiusRange {
-    double min_px = 0.0, max_px = 0.0;
-};
-
-/// The |CoC radius| range of every sample's front and back: the span the banks' ladders must cover.
-RadiusRange measureRadii(const OIIO::ImageBuf& samples, const DepthCoc& coc, int nthreads)
-{
-    const OIIO::DeepData& deep = *samples.deepdata();
-    const int zc = deep.Z_channel(), zbc = deep.Zback_channel();
-    const OIIO::ROI w = samples.roi();
-    std::vector<RadiusRange> rows(size_t(w.height()), RadiusRange{INFINITY, 0.0});
-    OIIO::parallel_for(int64_t(w.ybegin), int64_t(w.yend), [&](int64_t y) {
-        RadiusRange& row = rows[size_t(y - w.ybegin)];
-        for (int x = w.xbegin; x < w.xend; ++x) {
-            const int64_t p = samples.pixelindex(x, int(y), 0);
-            for (int s = 0; s < deep.samples(p); ++s)
-                for (int c : {zc, zbc}) {
-                    const double r = std::abs(coc.radius_px(deep.deep_value(p, c, s)));
-                    row.min_px = std::min(row.min_px, r);
-                    row.max_px = std::max(row.max_px, r);
-                }
-        }
-    }, parallelItems(nthreads));
-    RadiusRange range{INFINITY, 0.0};
-    for (const RadiusRange& row : rows)
-        range.min_px = std::min(range.min_px, row.min_px), range.max_px = std::max(range.max_px, row.max_px);
-    if (!std::isfinite(range.min_px))
-        range.min_px = 0.0;
-    return range;
-}
 
 /// The fragments' channels: the samples' colour and alpha ones, then coc and the focus matte when asked.
 OIIO::ImageSpec fragmentSpec(const OIIO::ImageSpec& samples, const DefocusOptions& options, FragmentChannels& ch)
@@ -104,11 +73,12 @@ bool layeredOutputSpec(const OIIO::ImageBuf& src, const OIIO::ImageSpec& fragmen
     return true;
 }
 
-void recordLayeredStats(const FragmentField& field, const Banks& banks, const SampleStats& samples,
+void recordLayeredStats(const FragmentField& field, const Banks& banks, const BandStats& samples,
                         const RadiusRange& radii, DefocusStats& stats)
 {
-    stats.samples = samples.samples;
-    stats.skippedSamples = samples.skipped;
+    stats.samples = samples.samples.samples;
+    stats.skippedSamples = samples.samples.skipped;
+    stats.splitEdges = samples.splitEdges;
     stats.maxCocDiameter_px = 2.0 * radii.max_px;
     stats.fragments = field.fragments;
     stats.filledFragments = field.fills;
@@ -136,42 +106,44 @@ public:
     LayeredRun(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options, int nthreads)
         : src_(src), lens_(lens), options_(options), nthreads_(nthreads),
           coc_(lens, src.spec().full_width, options.supersample),
-          slabs_(options.slabWidth_px, options.slabRelativeWidth)
+          slabs_(options.slabWidth_px, options.slabRelativeWidth),
+          bands_(src, lens, {options.depthChannel, options.depth}, src.deep() || !options.inFill ? nullptr : &coc_,
+                 &slabs_)
     {
     }
 
-    /// Tidy samples (flat edges split), the output's spec and the range of circles; false with `error`.
+    /// The samples counted (flat edges split), the output's spec and the range of circles; false with `error`.
     bool prepareSamples(std::string& error)
     {
-        if (!toDeepSamples(samples_, src_, lens_, {options_.depthChannel, options_.depth}, &sampleStats_, {},
-                           nthreads_)) {
-            error = samples_.geterror();
+        if (!bands_.prepare(error))
             return false;
-        }
-        if (!src_.deep() && options_.inFill)
-            stats_.splitEdges = splitMixedEdges(samples_, coc_, slabs_, samples_.spec().alpha_channel, nthreads_);
-        fragmentSpec_ = fragmentSpec(samples_.spec(), options_, channels_);
-        radii_ = measureRadii(samples_, coc_, nthreads_);
+        fragmentSpec_ = fragmentSpec(bands_.spec(), options_, channels_);
+        const DepthOfField dof = depthOfField(lens_);
+        const double unit_mm = millimetresPer(lens_.sceneUnits);
+        settings_ = {&coc_, &slabs_, channels_, dof.near_mm / unit_mm, dof.far_mm / unit_mm, options_.supersample};
+        if (!countFragments(bands_, settings_, census_, nthreads_, error))
+            return false;
+        radii_ = census_.radii;
+        sampleStats_ = census_.samples;
         stats_.sampleSeconds = timer_.lap();
         return layeredOutputSpec(src_, fragmentSpec_, channels_, options_.supersample, outSpec_, outputChannel_,
                                  &error)
                && checkCocSize(radii_.max_px, outSpec_, lens_, &error);
     }
 
-    /// The fragments of every slab, in-filled where the input says nothing.
-    void sortIntoSlabs()
+    /// The fragments of every slab, in-filled where the input says nothing; false with `error`.
+    bool sortIntoSlabs(std::string& error)
     {
         const int s = options_.supersample;
-        const DepthOfField dof = depthOfField(lens_);
-        const double unit_mm = millimetresPer(lens_.sceneUnits);
-        const FragmentSettings settings{&coc_, &slabs_, channels_, dof.near_mm / unit_mm, dof.far_mm / unit_mm,
-                                        int(std::ceil(radii_.max_px * s)) + s, s};
-        buildFragments(samples_, settings, field_, nthreads_);
-        samples_.clear();  // the fragments hold all of it now: free the samples before the in-fill grows them
+        if (!buildFragments(bands_, settings_, std::move(census_), int(std::ceil(radii_.max_px * s)) + s, field_,
+                            nthreads_, error))
+            return false;
         stats_.fragmentSeconds = timer_.lap();
         if (options_.inFill)
             inFill(field_, nthreads_);
+        field_.releaseRecords();
         stats_.inFillSeconds = timer_.lap();
+        return true;
     }
 
     /// dst's region ← the slabs spread with their tables and composited; false with `error` (empty when the
@@ -223,8 +195,10 @@ private:
     const DepthCoc coc_;
     const SlabScale slabs_;
     OIIO::Timer timer_;
-    OIIO::ImageBuf samples_;
-    SampleStats sampleStats_;
+    SampleBands bands_;
+    FragmentSettings settings_;
+    FragmentCensus census_;
+    BandStats sampleStats_;
     FragmentChannels channels_;
     OIIO::ImageSpec fragmentSpec_, outSpec_;
     std::vector<int> outputChannel_;
@@ -247,8 +221,7 @@ bool defocusLayered(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& 
         dst.errorfmt("{}", error);
         return false;
     }
-    run.sortIntoSlabs();
-    if (!run.composite(dst, roi, error)) {
+    if (!run.sortIntoSlabs(error) || !run.composite(dst, roi, error)) {
         if (!error.empty())
             dst.errorfmt("{}", error);
         return false;
