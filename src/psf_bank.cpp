@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <utility>
 
 #include "detail/psf_ladder.h"
 #include "detail/psf_table_ops.h"
@@ -59,18 +61,26 @@ detail::LadderSpec ladderSpec(const Psf& psf, double minCocRadius_px, double max
     return spec;
 }
 
-/// Every phase's table of one rung, the uncomputed ones mirrored from their partners.
-void appendAllPhases(const detail::LadderRung& rung, const detail::LadderSpec& spec, std::vector<PsfTable>& tables)
+/// Every phase's table of one rung, the uncomputed ones mirrored from their partners; the computed ones are
+/// moved out of the rung (a bank at 128 px holds tens of MB: no second copy while it is built).
+void appendAllPhases(detail::LadderRung& rung, const detail::LadderSpec& spec, std::vector<PsfTable>& tables)
 {
     const int P = spec.subpixelPhases;
     const int computed = spec.computedPhases;
-    for (int py = 0; py < P; ++py)
-        for (int px = 0; px < P; ++px) {
-            const bool mirrorX = px >= computed, mirrorY = py >= computed;
-            const int cx = mirrorX ? P - 1 - px : px, cy = mirrorY ? P - 1 - py : py;
-            const PsfTable& source = rung.tables[size_t(cy) * computed + size_t(cx)];
-            tables.push_back(mirrorX || mirrorY ? detail::mirroredTable(source, mirrorX, mirrorY) : source);
-        }
+    std::vector<PsfTable> phases(size_t(P) * size_t(P));
+    for (int pass = 0; pass < 2; ++pass)  // the mirrors first, while their sources are still in the rung
+        for (int py = 0; py < P; ++py)
+            for (int px = 0; px < P; ++px) {
+                const bool mirrorX = px >= computed, mirrorY = py >= computed;
+                const int cx = mirrorX ? P - 1 - px : px, cy = mirrorY ? P - 1 - py : py;
+                PsfTable& source = rung.tables[size_t(cy) * computed + size_t(cx)];
+                PsfTable& to = phases[size_t(py) * size_t(P) + size_t(px)];
+                if (pass == 0 && (mirrorX || mirrorY))
+                    to = detail::mirroredTable(source, mirrorX, mirrorY);
+                else if (pass == 1 && !mirrorX && !mirrorY)
+                    to = std::move(source);
+            }
+    std::move(phases.begin(), phases.end(), std::back_inserter(tables));
 }
 
 }  // namespace
@@ -81,11 +91,11 @@ PsfBank PsfBank::build(std::shared_ptr<const Psf> psf, double minCocRadius_px, d
     OIIO::Timer timer;
     auto impl = std::make_shared<Impl>();
     const detail::LadderSpec spec = ladderSpec(*psf, minCocRadius_px, maxCocRadius_px, options);
-    const std::vector<detail::LadderRung> rungs = detail::buildLadder(spec);
+    std::vector<detail::LadderRung> rungs = detail::buildLadder(spec);
     impl->interpolation = options.interpolation;
     impl->phases = spec.subpixelPhases;
     impl->tables.reserve(rungs.size() * size_t(spec.subpixelPhases) * size_t(spec.subpixelPhases));
-    for (const detail::LadderRung& rung : rungs) {
+    for (detail::LadderRung& rung : rungs) {
         impl->levelRadii_px.push_back(rung.cocRadius_px);
         appendAllPhases(rung, spec, impl->tables);
         impl->measuredNeighbourDifference = std::max(impl->measuredNeighbourDifference, rung.differenceToNext);

@@ -146,14 +146,29 @@ void flatPixel(const float* pixel, const Layout& layout, const DepthDecoder& dec
     row.counts.push_back(1);
 }
 
-/// One deep pixel, converted into `work` (a one-pixel DeepData with the destination's channels) and made tidy.
+/// Whether a pixel's samples (`channels` floats each) are tidy already — ordered by depth, disjoint, no two alike —
+/// so that tidyDeepPixel would leave them as they are (most renderers' deep output): none of its splits falls
+/// inside a volume, its sort keeps the order and nothing merges.
+bool alreadyTidy(const std::vector<float>& samples, int channels, int zChannel, int zBackChannel)
+{
+    for (size_t next = size_t(channels); next < samples.size(); next += size_t(channels)) {
+        const float* a = &samples[next - size_t(channels)];
+        const float* b = &samples[next];
+        if (!(a[zBackChannel] <= b[zChannel]) || (a[zChannel] == b[zChannel] && a[zBackChannel] == b[zBackChannel]))
+            return false;
+    }
+    return true;
+}
+
+/// One deep pixel in the destination's channels, made tidy (in `work`, a one-pixel DeepData with the
+/// destination's channels, unless it is tidy already); `kept` is scratch.
 void deepPixel(const OIIO::ImageBuf& src, const Layout& layout, const DepthDecoder& decoder, int x, int y,
-               OIIO::DeepData& work, RowSamples& row)
+               OIIO::DeepData& work, std::vector<float>& kept, RowSamples& row)
 {
     const OIIO::DeepData& in = *src.deepdata();
     const int64_t p = src.pixelindex(x, y, 0);
-    work.set_samples(0, 0);
-    int kept = 0;
+    const int channels = layout.channels();
+    kept.clear();
     for (int s = 0; s < in.samples(p); ++s) {
         const double z = decoder.planar(in.deep_value(p, layout.srcZ, s), x, y);
         const double zBack = decoder.planar(in.deep_value(p, layout.srcZBack, s), x, y);
@@ -161,19 +176,27 @@ void deepPixel(const OIIO::ImageBuf& src, const Layout& layout, const DepthDecod
             ++row.skipped;
             continue;
         }
-        work.set_samples(0, kept + 1);
         for (int c = 0; c < layout.colourChannels(); ++c)
-            work.set_deep_value(0, c, kept, layout.valueOf(c, [&](int i) { return in.deep_value(p, i, s); }));
-        work.set_deep_value(0, layout.zChannel(), kept, float(z));
-        work.set_deep_value(0, layout.zBackChannel(), kept, float(zBack > z ? zBack : z));  // Z ≥ ZBack: a point
-        ++kept;
+            kept.push_back(layout.valueOf(c, [&](int i) { return in.deep_value(p, i, s); }));
+        kept.push_back(float(z));
+        kept.push_back(float(zBack > z ? zBack : z));  // Z ≥ ZBack: a point
     }
-    tidyDeepPixel(work, 0);
-    const int n = work.samples(0);
+    const int n = int(kept.size()) / channels;
+    if (alreadyTidy(kept, channels, layout.zChannel(), layout.zBackChannel())) {
+        row.values.insert(row.values.end(), kept.begin(), kept.end());
+        row.counts.push_back(unsigned(n));
+        return;
+    }
+    work.set_samples(0, n);
     for (int s = 0; s < n; ++s)
-        for (int c = 0; c < layout.channels(); ++c)
+        for (int c = 0; c < channels; ++c)
+            work.set_deep_value(0, c, s, kept[size_t(s) * size_t(channels) + size_t(c)]);
+    tidyDeepPixel(work, 0);
+    const int tidy = work.samples(0);
+    for (int s = 0; s < tidy; ++s)
+        for (int c = 0; c < channels; ++c)
             row.values.push_back(work.deep_value(0, c, s));
-    row.counts.push_back(unsigned(n));
+    row.counts.push_back(unsigned(tidy));
 }
 
 OIIO::ImageSpec destinationSpec(const OIIO::ImageSpec& in, const Layout& layout, const OIIO::ROI& roi)
@@ -211,8 +234,9 @@ bool toDeepSamples(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
         if (src.deep()) {
             OIIO::DeepData work;
             work.init(1, layout.channels(), {OIIO::TypeFloat}, layout.names);
+            std::vector<float> kept;
             for (int x = roi.xbegin; x < roi.xend; ++x)
-                deepPixel(src, layout, decoder, x, int(y), work, row);
+                deepPixel(src, layout, decoder, x, int(y), work, kept, row);
             return;
         }
         const int channels = src.nchannels();

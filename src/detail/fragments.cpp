@@ -13,15 +13,30 @@ namespace focus::detail {
 
 namespace {
 
+/// A pixel's samples as floats, sample after sample (the tidy samples are all float): deep_value()'s checks
+/// and conversions cost more than the work done with the value.
+struct PixelValues {
+    const float* first = nullptr;
+    int channels = 0;
+
+    PixelValues(const OIIO::DeepData& deep, int64_t pixel)
+        : first(deep.samples(pixel) ? static_cast<const float*>(deep.data_ptr(pixel, 0, 0)) : nullptr),
+          channels(deep.channels())
+    {
+    }
+    float operator()(int sample, int channel) const { return first[size_t(sample) * size_t(channels) + size_t(channel)]; }
+};
+
 /// The pixel's samples with every volume sample cut where slabs meet, so that each lies in one slab: `deep`'s
 /// own pixel when none needs cutting, else a cut copy in `work`.
 const OIIO::DeepData& slabAlignedPixel(const OIIO::DeepData& deep, int64_t& pixel, const FragmentSettings& settings,
                                        OIIO::DeepData& work)
 {
     const int zc = deep.Z_channel(), zbc = deep.Zback_channel();
+    const PixelValues value(deep, pixel);
     std::vector<float> cuts;
     for (int s = 0; s < deep.samples(pixel); ++s) {
-        const float z = deep.deep_value(pixel, zc, s), zBack = deep.deep_value(pixel, zbc, s);
+        const float z = value(s, zc), zBack = value(s, zbc);
         if (!(zBack > z))
             continue;
         const int k0 = settings.slabs->slab(settings.coc->radius_px(z));
@@ -59,9 +74,10 @@ void pixelFragments(const OIIO::DeepData& deep, int64_t pixel, const FragmentSet
 {
     const FragmentChannels& ch = settings.channels;
     const int zc = deep.Z_channel(), zbc = deep.Zback_channel(), n = deep.samples(pixel);
+    const PixelValues value(deep, pixel);
     w.depth.resize(size_t(n)), w.radius.resize(size_t(n)), w.slabOf.resize(size_t(n));
     for (int s = 0; s < n; ++s) {
-        const float z = deep.deep_value(pixel, zc, s), zBack = deep.deep_value(pixel, zbc, s);
+        const float z = value(s, zc), zBack = value(s, zbc);
         w.depth[size_t(s)] = zBack > z && std::isfinite(zBack) ? 0.5 * (double(z) + zBack) : z;  // a volume's middle
         w.radius[size_t(s)] = settings.coc->radius_px(w.depth[size_t(s)]);
         w.slabOf[size_t(s)] = settings.slabs->slab(w.radius[size_t(s)]);
@@ -73,9 +89,9 @@ void pixelFragments(const OIIO::DeepData& deep, int64_t pixel, const FragmentSet
         const size_t i = size_t(s);
         if (s > 0 && w.slabOf[i] != w.slabOf[i - 1])
             std::fill(w.transmittance.begin(), w.transmittance.end(), 1.0f);
-        const float alpha = std::clamp(deep.deep_value(pixel, ch.alpha, s), 0.0f, 1.0f);
+        const float alpha = std::clamp(value(s, ch.alpha), 0.0f, 1.0f);
         for (int c = 0; c < ch.colour; ++c)
-            w.values[size_t(c)] = w.transmittance[size_t(ch.alphaOf[size_t(c)])] * deep.deep_value(pixel, c, s);
+            w.values[size_t(c)] = w.transmittance[size_t(ch.alphaOf[size_t(c)])] * value(s, c);
         const float seen = w.transmittance[size_t(ch.alpha)] * alpha;
         size_t extra = size_t(ch.colour);
         if (ch.coc)
@@ -85,7 +101,7 @@ void pixelFragments(const OIIO::DeepData& deep, int64_t pixel, const FragmentSet
         sink.fragment(w.slabOf[i], float(w.radius[i]), w.values.data());
         for (int c = 0; c < ch.colour; ++c)
             if (ch.alphaOf[size_t(c)] == c)
-                w.transmittance[size_t(c)] *= 1.0f - std::clamp(deep.deep_value(pixel, c, s), 0.0f, 1.0f);
+                w.transmittance[size_t(c)] *= 1.0f - std::clamp(value(s, c), 0.0f, 1.0f);
         uncovered *= 1.0f - alpha;
         const int32_t next = s + 1 < n ? w.slabOf[i + 1] : INT32_MAX;
         if (next != w.slabOf[i])
@@ -125,9 +141,10 @@ RadiusRange bandRadii(const OIIO::ImageBuf& samples, int ybegin, int yend, const
     for (int y = ybegin; y < yend; ++y)
         for (int x = samples.xbegin(); x < samples.xend(); ++x) {
             const int64_t p = samples.pixelindex(x, y, 0);
+            const PixelValues value(deep, p);
             for (int s = 0; s < deep.samples(p); ++s)
                 for (int c : {zc, zbc}) {
-                    const double r = std::abs(coc.radius_px(deep.deep_value(p, c, s)));
+                    const double r = std::abs(coc.radius_px(value(s, c)));
                     range.min_px = std::min(range.min_px, r);
                     range.max_px = std::max(range.max_px, r);
                 }
