@@ -104,6 +104,47 @@ TEST(DeepSamples, MessyPixelsAreMadeTidy)
     EXPECT_NEAR(tidy[3][3], 0.75, 1e-6);  // the coincident pair: 1 − (1 − ½)(1 − ½)
 }
 
+TEST(DeepSamples, TidyPixelsPassAsTheyAreAndEveryPixelIsWhatTidyDeepPixelMakesOfIt)
+{
+    // Tidy: ordered points; a volume touching the next; a point at a volume's start and one at its end.
+    // Not tidy: out of order; two alike; a point inside a volume; overlapping volumes.
+    const std::vector<std::vector<DeepValues>> pixels = {
+        {{0.1f, 0, 0, 0.5f, 1, 1}, {0.2f, 0, 0, 1, 3, 3}},
+        {{0.1f, 0, 0, 0.3f, 1, 2}, {0, 0.2f, 0, 0.4f, 2, 5}, {0, 0, 1, 1, 7, 7}},
+        {{0.1f, 0, 0, 0.5f, 2, 2}, {0.2f, 0, 0, 0.3f, 2, 4}, {0, 0.3f, 0, 0.5f, 4, 4}},
+        {{0.2f, 0, 0, 1, 3, 3}, {0.1f, 0, 0, 0.5f, 1, 1}},
+        {{0.1f, 0, 0, 0.5f, 2, 2}, {0, 0.1f, 0, 0.5f, 2, 2}},
+        {{0.3f, 0, 0, 0.75f, 1, 3}, {0, 0.4f, 0, 0.5f, 2, 2}},
+        {{0.3f, 0, 0, 0.6f, 1, 4}, {0, 0.4f, 0, 0.5f, 2, 6}},
+        {},
+    };
+    const OIIO::ImageBuf src = makeDeep(int(pixels.size()), 1, [&](int x, int) { return pixels[size_t(x)]; });
+    const OIIO::ImageBuf out = samplesOf(src);
+    const auto value = [](const DeepValues& d, int c) {
+        const float v[6] = {d.r, d.g, d.b, d.a, d.z, d.zBack};
+        return v[c];
+    };
+    for (int x = 0; x < int(pixels.size()); ++x) {
+        OIIO::DeepData expected;
+        expected.init(1, 6, {OIIO::TypeFloat}, {"R", "G", "B", "A", "Z", "ZBack"});
+        expected.set_samples(0, int(pixels[size_t(x)].size()));
+        for (int s = 0; s < int(pixels[size_t(x)].size()); ++s)
+            for (int c = 0; c < 6; ++c)
+                expected.set_deep_value(0, c, s, value(pixels[size_t(x)][size_t(s)], c));
+        focus::tidyDeepPixel(expected, 0);
+        const auto got = samplesAt(out, x, 0);
+        ASSERT_EQ(int(got.size()), expected.samples(0)) << "pixel " << x;
+        for (int s = 0; s < expected.samples(0); ++s)
+            for (int c = 0; c < 6; ++c)
+                EXPECT_EQ(got[size_t(s)][size_t(c)], expected.deep_value(0, c, s)) << "pixel " << x << " sample " << s;
+        if (x < 3) {  // the tidy ones, bit for bit as given
+            for (int s = 0; s < int(got.size()); ++s)
+                for (int c = 0; c < 6; ++c)
+                    EXPECT_EQ(got[size_t(s)][size_t(c)], value(pixels[size_t(x)][size_t(s)], c));
+        }
+    }
+}
+
 TEST(DeepSamples, DepthIsConvertedToPlanarLensUnits)
 {
     // 1/z stored in centimetres: 0.01 is 100 cm = 1 m.
