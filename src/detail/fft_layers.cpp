@@ -89,7 +89,7 @@ template <class Visit>
 void forEachLevel(const SlabFragments& slab, size_t groups, uint32_t i, Visit&& visit)
 {
     for (size_t g = 0; g < groups; ++g) {
-        const SampleLevel& at = slab.levels[i * groups + g];
+        const SampleLevel at = slab.level(i, g, groups);
         const float weights[2] = {1.0f - at.upperWeight, at.upperWeight};
         for (int e = 0; e < 2; ++e)
             if (weights[e] != 0.0f)
@@ -142,7 +142,7 @@ std::vector<KernelUse> measureUses(const LayerJob& job, const KernelIndex& index
                 const int ix = slab.x[i], iy = f.window.ybegin + row;
                 bandBounds[size_t(b)].add(floorDiv(ix, s), floorDiv(iy, s));
                 forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float) {
-                    uses[size_t(index.key(g, level, ix, iy, slab.radius_px[i] < 0.0f))].add(floorDiv(ix, s),
+                    uses[size_t(index.key(g, level, ix, iy, slab.inFront[i] != 0))].add(floorDiv(ix, s),
                                                                                            floorDiv(iy, s));
                 });
             }
@@ -332,7 +332,7 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
     t.scales.resize(layout.widestGroup + 1);
     forEachFragmentNear(f, slab, layer, plan.reach, [&](uint32_t i, int ix, int iy) {
         const float* values = &slab.values[size_t(i) * size_t(C)];
-        const bool inFront = slab.radius_px[i] < 0.0f;
+        const bool inFront = slab.inFront[i] != 0;
         forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float weight) {
             const int kernel = plan.kernelOfKey[size_t(index.key(g, level, ix, iy, inFront))];
             if (kernel < 0)
@@ -369,13 +369,12 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
     const std::vector<int> plane = planesOfChannels(*job.groups, layout, job.field->channels.count());
     const KernelIndex index(*job.groups, layout, mergedLevels);
     const TileGrid grid(job.window);
-    std::vector<std::vector<float>> runningStorage(size_t(grid.count()));
-    std::vector<Band> running;  // per tile, its part in the region (maybe none)
-    running.reserve(size_t(grid.count()));
-    for (int i = 0; i < grid.count(); ++i)
-        running.emplace_back(partIn(grid.tile(i), job.region), layout.planes,
-                             runningStorage[size_t(i)]);
-    const auto inRegion = [&](int64_t i) { return running[size_t(i)].x0 < running[size_t(i)].x1; };
+    const RunningComposite running(job);
+    const auto inRegion = [&](int64_t i) { return partIn(grid.tile(int(i)), job.region).width() > 0; };
+    OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
+        if (inRegion(i))
+            running.clear(partIn(grid.tile(int(i)), job.region));
+    }, parallelItems(job.nthreads));
     const std::vector<SlabFragments>& slabs = job.field->slabs;
     int kernels = 0;
     for (size_t s = 0; s < slabs.size(); ++s) {
@@ -388,14 +387,14 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
             thread_local TileScratch scratch;
             Band layer(partIn(tile, job.region), layout.planes, scratch.layer);
             spreadTile(job, layout, plan, index, slabs[s], tile, layer, scratch);
-            overLayer(job.field->channels, plane, layer, running[size_t(i)]);
+            overLayer(job.field->channels, plane, layer, running);
         }, parallelItems(job.nthreads));
         if (job.progress)
             job.progress(float(s + 1) / float(slabs.size()));
     }
     OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
         if (inRegion(i))
-            writeBand(job, plane, running[size_t(i)]);
+            running.finish(partIn(grid.tile(int(i)), job.region));
     }, parallelItems(job.nthreads));
     return kernels;
 }

@@ -234,7 +234,6 @@ void allocateSlabs(const FragmentCensus& census, FragmentField& field, int nthre
         slab.x.resize(total);
         slab.radius_px.resize(total);
         slab.values.resize(size_t(total) * size_t(channels));
-        slab.filled.assign(total, 0);
     }, parallelItems(nthreads));
 }
 
@@ -280,9 +279,10 @@ bool FragmentField::mostlySeen(int slab, int x, int y) const
 
 void FragmentField::releaseRecords()
 {
-    unknownStart = {};
-    unknownSlabs = {};
-    hiddenBehind = {};
+    // Swapped with empty vectors: `v = {}` would only clear them and keep their storage.
+    std::vector<uint32_t>().swap(unknownStart);
+    std::vector<UnknownSlabs>().swap(unknownSlabs);
+    std::vector<int32_t>().swap(hiddenBehind);
 }
 
 bool countFragments(const SampleBands& bands, const FragmentSettings& settings, FragmentCensus& census,

@@ -25,14 +25,23 @@ struct SlabFragments {
     int slab = 0;
     std::vector<uint32_t> rowStart;   ///< window rows + 1 offsets into the arrays below
     std::vector<int32_t> x;
-    std::vector<float> radius_px;     ///< signed CoC radius, output pixels
+    std::vector<float> radius_px;     ///< signed CoC radius, output pixels; released once the levels are assigned
     std::vector<float> values;        ///< FragmentField::channels per fragment
-    std::vector<uint8_t> filled;      ///< 1 for an in-filled estimate, 0 for a sample
-    std::vector<SampleLevel> levels;  ///< per fragment, per channel group (assigned once the banks exist)
+    /// Assigned once the banks exist (assignFragmentLevels): per fragment, per channel group, its table's level
+    /// and, with linear interpolation only, the next level's weight; per fragment whether it lies in front of
+    /// focus (negative radius).
+    std::vector<int32_t> levels;
+    std::vector<float> upperWeights;
+    std::vector<uint8_t> inFront;
     int maxTableRadius = 0;           ///< largest table any fragment spreads with
     double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
 
     size_t size() const { return x.size(); }
+    /// Fragment i's level in group g of `groups`.
+    SampleLevel level(size_t i, size_t g, size_t groups) const
+    {
+        return {levels[i * groups + g], upperWeights.empty() ? 0.0f : upperWeights[i * groups + g]};
+    }
 };
 
 /// Slabs of the depths that no sample of a pixel covers: (after, before) exclusive; before = INT32_MAX for "to

@@ -13,6 +13,8 @@ namespace focus::detail {
 namespace {
 
 constexpr int kUnknown = INT_MAX;
+/// An unknown pixel already in the next ring.
+constexpr int kQueued = INT_MAX - 1;
 
 /// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
 /// cost grows with its square.
@@ -64,9 +66,9 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
     grid.content.assign(n, 0);
     grid.knownAt.resize(n);
     grid.receives.resize(n);
-    std::vector<float> weight(n, 0.0f);
     OIIO::parallel_for(int64_t(window.ybegin), int64_t(window.yend), [&](int64_t y64) {  // rows apart: no races
         const int y = int(y64);
+        std::vector<float> weight(size_t(window.width()), 0.0f);  // a row's fragments lie in its own row
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
             grid.receives[p] = field.unknown(slab.slab, x, y);
@@ -81,12 +83,12 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
             // The radius of a pixel is its fragments' alpha-weighted mean (a tiny floor keeps alpha-0 glows).
             const float w = std::max(v[field.channels.alpha], 1e-6f);
             grid.radius[p] += w * slab.radius_px[f];
-            weight[p] += w;
+            weight[size_t(slab.x[f] - window.xbegin)] += w;
             grid.content[p] = 1;
         }
-        for (size_t p = grid.index(window.xbegin, y); p < grid.index(window.xbegin, y) + size_t(window.width()); ++p)
-            if (grid.content[p])
-                grid.radius[p] /= weight[p];
+        for (int x = window.xbegin; x < window.xend; ++x)
+            if (const size_t p = grid.index(x, y); grid.content[p])
+                grid.radius[p] /= weight[size_t(x - window.xbegin)];
     }, parallelItems(nthreads));
 }
 
@@ -166,8 +168,8 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int rea
     }
 }
 
-/// The unknown neighbours of the pixels of `ring` that received something, in scan order.
-std::vector<size_t> nextRing(const SlabGrid& grid, const std::vector<size_t>& ring, std::vector<int>& queued, int step)
+/// The unknown neighbours of the pixels of `ring` that received something, in scan order, marked kQueued.
+std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring)
 {
     std::vector<size_t> next;
     const int W = grid.window.width();
@@ -177,8 +179,8 @@ std::vector<size_t> nextRing(const SlabGrid& grid, const std::vector<size_t>& ri
         const int x = grid.window.xbegin + int(p % size_t(W)), y = grid.window.ybegin + int(p / size_t(W));
         forNeighbours(grid.window, x, y, [&](int qx, int qy) {
             const size_t q = grid.index(qx, qy);
-            if (grid.knownAt[q] == kUnknown && queued[q] != step) {
-                queued[q] = step;
+            if (grid.knownAt[q] == kUnknown) {
+                grid.knownAt[q] = kQueued;
                 next.push_back(q);
             }
         });
@@ -242,8 +244,9 @@ void mergeArray(const FragmentField& field, const SlabGrid& grid, const SlabFrag
 }
 
 /// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x: the rows' sizes
-/// counted first, so that each row is then written by its own task into storage allocated once.
-void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
+/// counted first, so that each row is then written by its own task into storage allocated once. Returns the
+/// number of fills.
+long long mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
 {
     const int C = grid.channels, rows = field.window.height();
     std::vector<uint32_t> start(size_t(rows) + 1, 0);
@@ -256,30 +259,32 @@ void mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments&
         start[size_t(row) + 1] += start[size_t(row)];
     mergeArray(field, grid, slab, start, slab.radius_px, 1,
                [&](const MergedPiece& piece, float* to) { *to = grid.radius[piece.pixel]; }, nthreads);
-    mergeArray(field, grid, slab, start, slab.filled, 1, [](const MergedPiece&, uint8_t* to) { *to = 1; }, nthreads);
     mergeArray(field, grid, slab, start, slab.values, size_t(C),
                [&](const MergedPiece& piece, float* to) { std::copy_n(&grid.values[piece.pixel * size_t(C)], C, to); },
                nthreads);
     // x last: the walk through the rows reads the slab's own x.
     mergeArray(field, grid, slab, start, slab.x, 1, [](const MergedPiece& piece, int32_t* to) { *to = piece.x; },
                nthreads);
+    const long long fills = (long long)start.back() - (long long)slab.rowStart.back();
     slab.rowStart = std::move(start);
+    return fills;
 }
 
-void inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, SlabGrid& grid, int nthreads)
+/// In-fills one slab; returns the number of fills.
+long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, SlabGrid& grid, int nthreads)
 {
     const int s = field.supersample;
     const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
     prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid, nthreads);
-    {
-        std::vector<int> queued(grid.knownAt.size(), 0);
-        std::vector<size_t> ring = firstRing(grid, nthreads);
-        for (int step = 1; step <= steps && !ring.empty(); ++step) {
-            fillRing(grid, ring, step, reach, nthreads);
-            ring = nextRing(grid, ring, queued, step);
-        }
-    }  // the rings' bookkeeping freed before the merge needs its room
-    mergeFills(field, grid, slab, nthreads);
+    std::vector<size_t> ring = firstRing(grid, nthreads);
+    for (int step = 1; step <= steps && !ring.empty(); ++step) {
+        fillRing(grid, ring, step, reach, nthreads);
+        ring = nextRing(grid, ring);
+    }
+    for (size_t p : ring)  // queued for a ring past the last step: unknown after all
+        grid.knownAt[p] = kUnknown;
+    std::vector<size_t>().swap(ring);
+    return mergeFills(field, grid, slab, nthreads);
 }
 
 }  // namespace
@@ -296,12 +301,10 @@ void inFill(FragmentField& field, int nthreads)
     // Slab after slab, the threads sharing each one's rows and rings: one slab (a background) often holds most
     // of the frame, so sharing the slabs themselves would leave the other threads idle.
     SlabGrid grid;
+    field.fills = 0;
     for (size_t i = 0; i < field.slabs.size(); ++i)
         if (field.slabs[i].size() > 0)
-            inFillSlab(field, field.slabs[i], steps[i], grid, nthreads);
-    field.fills = 0;
-    for (const SlabFragments& slab : field.slabs)
-        field.fills += std::count(slab.filled.begin(), slab.filled.end(), uint8_t(1));
+            field.fills += inFillSlab(field, field.slabs[i], steps[i], grid, nthreads);
 }
 
 }  // namespace focus::detail

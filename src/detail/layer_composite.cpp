@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/parallel.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "detail/parallel.h"
@@ -15,13 +16,24 @@ void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>&
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
         slab.levels.resize(slab.size() * G);
+        slab.upperWeights.assign(slab.size() * G, 0.0f);
+        slab.inFront.resize(slab.size());
         std::vector<int> highest(G, 0);
-        for (size_t f = 0; f < slab.size(); ++f)
+        bool interpolated = false;
+        for (size_t f = 0; f < slab.size(); ++f) {
+            slab.inFront[f] = slab.radius_px[f] < 0.0f;
             for (size_t g = 0; g < G; ++g) {
                 const PsfBank::Location at = groups[g].bank->locate(std::abs(slab.radius_px[f]));
-                slab.levels[f * G + g] = {at.level, at.upperWeight};
+                slab.levels[f * G + g] = at.level;
+                slab.upperWeights[f * G + g] = at.upperWeight;
+                interpolated = interpolated || at.upperWeight > 0.0f;
                 highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
             }
+        }
+        // What the spread needs of the radii is in the levels now; nearest-level lookups have no weights.
+        std::vector<float>().swap(slab.radius_px);
+        if (!interpolated)
+            std::vector<float>().swap(slab.upperWeights);
         slab.maxTableRadius = 0;
         for (size_t g = 0; g < G; ++g)
             slab.maxTableRadius = std::max(slab.maxTableRadius, largestTableRadius(*groups[g].bank, highest[g]));
@@ -48,14 +60,57 @@ void spreadSlab(const LayerJob& job, const GroupLayout& layout, const SlabFragme
     forEachFragmentNear(*job.field, slab, band, slab.maxTableRadius, [&](uint32_t i, int ix, int iy) {
         const float* values = &slab.values[size_t(i) * size_t(C)];
         for (size_t g = 0; g < G; ++g)
-            spreadSample(*job.groups, layout, g, slab.levels[i * G + g], ix, iy, job.field->supersample,
-                         slab.radius_px[i] < 0.0f, values, scales.data(), band);
+            spreadSample(*job.groups, layout, g, slab.level(i, g, G), ix, iy, job.field->supersample,
+                         slab.inFront[i] != 0, values, scales.data(), band);
     });
 }
 
 }  // namespace
 
-void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer, Band& running)
+RunningComposite::RunningComposite(const LayerJob& job)
+    : job_(job), x0_(job.region.xbegin), y0_(job.region.ybegin)
+{
+    const int C = job.field->channels.count();
+    const size_t area = job.region.npixels();
+    const auto own = std::count_if(job.outputChannel.begin(), job.outputChannel.end(), [](int o) { return o < 0; });
+    side_.resize(size_t(own) * area);
+    size_t planes = 0;
+    for (int c = 0; c < C; ++c) {
+        const int o = job.outputChannel[size_t(c)];
+        if (o >= 0) {
+            base_.push_back(job.out.origin + o);
+            pixelStride_.push_back(job.out.pixelStride), rowStride_.push_back(job.out.rowStride);
+        }
+        else {
+            base_.push_back(side_.data() + planes++ * area);
+            pixelStride_.push_back(1), rowStride_.push_back(size_t(job.region.width()));
+        }
+    }
+}
+
+void RunningComposite::clear(const OIIO::ROI& part) const
+{
+    for (int y = part.ybegin; y < part.yend; ++y)
+        for (int x = part.xbegin; x < part.xend; ++x)
+            for (size_t c = 0; c < base_.size(); ++c)
+                *at(int(c), x, y) = 0.0f;
+}
+
+void RunningComposite::finish(const OIIO::ROI& part) const
+{
+    const int c = job_.unpremultiplied;
+    if (c < 0)
+        return;
+    for (int y = part.ybegin; y < part.yend; ++y)
+        for (int x = part.xbegin; x < part.xend; ++x) {
+            const float alpha = *at(job_.field->channels.alpha, x, y);
+            float* v = at(c, x, y);
+            *v = alpha > 0.0f ? *v / alpha : 0.0f;
+        }
+}
+
+void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer,
+               const RunningComposite& running)
 {
     const int C = ch.count();
     std::vector<float> l(static_cast<size_t>(C));
@@ -76,25 +131,9 @@ void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const 
                     const int a = ch.alphaOf[size_t(c)];
                     if ((a == c) != (pass == 1))
                         continue;
-                    float* r = running.at(plane[size_t(c)], x, y);
-                    *r += (1.0f - *running.at(plane[size_t(a)], x, y)) * l[size_t(c)];
+                    float* r = running.at(c, x, y);
+                    *r += (1.0f - *running.at(a, x, y)) * l[size_t(c)];
                 }
-        }
-}
-
-void writeBand(const LayerJob& job, const std::vector<int>& plane, const Band& running)
-{
-    const FragmentChannels& ch = job.field->channels;
-    for (int y = running.y0; y < running.y1; ++y)
-        for (int x = running.x0; x < running.x1; ++x) {
-            float* pixel = job.out.pixel(job.region, x, y);
-            const float alpha = *running.at(plane[size_t(ch.alpha)], x, y);
-            for (int c = 0; c < ch.count(); ++c) {
-                if (job.outputChannel[size_t(c)] < 0)
-                    continue;
-                const float v = *running.at(plane[size_t(c)], x, y);
-                pixel[job.outputChannel[size_t(c)]] = c != job.unpremultiplied ? v : alpha > 0.0f ? v / alpha : 0.0f;
-            }
         }
 }
 
@@ -102,15 +141,18 @@ void compositeLayers(const LayerJob& job)
 {
     const GroupLayout layout(*job.groups, false);
     const std::vector<int> plane = planesOfChannels(*job.groups, layout, job.field->channels.count());
+    const RunningComposite running(job);
     forEachBand(job.region, job.nthreads, job.progress, [&](int b) {
-        thread_local std::vector<float> runningStorage, layerStorage;
-        Band running(job.region, b, layout.planes, runningStorage);
+        thread_local std::vector<float> layerStorage;
+        const OIIO::ROI rows(job.region.xbegin, job.region.xend, job.region.ybegin + b * kBandRows,
+                             std::min(job.region.yend, job.region.ybegin + (b + 1) * kBandRows));
+        running.clear(rows);
         for (const SlabFragments& slab : job.field->slabs) {
-            Band layer(job.region, b, layout.planes, layerStorage);
+            Band layer(rows, layout.planes, layerStorage);
             spreadSlab(job, layout, slab, layer);
             overLayer(job.field->channels, plane, layer, running);
         }
-        writeBand(job, plane, running);
+        running.finish(rows);
     });
 }
 

@@ -48,12 +48,35 @@ void forEachFragmentNear(const FragmentField& f, const SlabFragments& slab, cons
 /// Per fragment channel, its plane in a band laid out as GroupLayout(groups, false).
 std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, int channels);
 
-/// running ← running over layer, pixel by pixel over the layer's rectangle, after scaling back any alpha of the
-/// layer above 1. Both bands have the planes `plane` names.
-void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer, Band& running);
+/// The composite so far, held where it ends up: each fragment channel with an output channel accumulates in the
+/// output's own pixels, the others (an alpha the input lacked) in planes of their own over the region — a
+/// second frame of accumulators was a fifth of a 1080p run's memory.
+class RunningComposite {
+public:
+    explicit RunningComposite(const LayerJob& job);
 
-/// The composited band's pixels into job.out, by job.outputChannel.
-void writeBand(const LayerJob& job, const std::vector<int>& plane, const Band& running);
+    /// Fragment channel c's running value at output pixel (x, y) of the region.
+    float* at(int c, int x, int y) const
+    {
+        return base_[size_t(c)] + size_t(y - y0_) * rowStride_[size_t(c)] + size_t(x - x0_) * pixelStride_[size_t(c)];
+    }
+    /// Zeroes every running channel over `part` of the region (before its first layer).
+    void clear(const OIIO::ROI& part) const;
+    /// Divides job.unpremultiplied by the main alpha over `part` (after its last layer).
+    void finish(const OIIO::ROI& part) const;
+
+private:
+    const LayerJob& job_;
+    int x0_, y0_;
+    std::vector<float> side_;
+    std::vector<float*> base_;
+    std::vector<size_t> pixelStride_, rowStride_;
+};
+
+/// running ← running over layer, pixel by pixel over the layer's rectangle, after scaling back any alpha of the
+/// layer above 1. The layer's planes are those `plane` names.
+void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const Band& layer,
+               const RunningComposite& running);
 
 /// job.out ← the slabs composited front to back, each spread layer L going under what is in front of it:
 /// C ← C + (1 − A_C)·L per channel, with each channel's own alpha (AR for R when there is one). A layer whose
