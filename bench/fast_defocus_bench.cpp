@@ -4,13 +4,16 @@
 // largest circle of confusion is 4, 16, 64 and 128 px across, for the disc, blades and lommel PSFs. Prints
 // megapixels per second, every time as a ratio to the brute-force scatter of the flat frame at 4 px (disc)
 // measured in the same run, the accuracy of each fast run against the scatter of the same input, the peak
-// memory over the input's size, and one thread against two.
+// memory over the input's size, and one thread against two. With --memory instead: the peak memory of the fft
+// cases at 4 and 128 px (and the scatter's), each in a process of its own.
 #include <benchmark/benchmark.h>
 
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -114,13 +117,14 @@ struct Case {
     focus::DefocusMethod method;
     int threads;      ///< 0 = all
     int merged = -1;  ///< fftMergedLevels; −1 = the default
+    bool again = false;  ///< a later round of a case (only its time is kept, for the fastest of the rounds)
 
     std::string name() const
     {
         return std::string(deep ? "deep/" : "flat/") + focus::psfKindName(psf) + "/coc:"
                + std::to_string(int(diameter_px)) + (method == focus::DefocusMethod::Fft ? "/fft" : "/scatter")
                + (threads ? "/threads:" + std::to_string(threads) : "")
-               + (merged >= 0 ? "/merged:" + std::to_string(merged) : "");
+               + (merged >= 0 ? "/merged:" + std::to_string(merged) : "") + (again ? "/again" : "");
     }
     auto key() const { return std::make_tuple(deep, int(psf), diameter_px); }
 };
@@ -145,15 +149,28 @@ std::pair<double, double> accuracy(const OIIO::ImageBuf& image, const OIIO::Imag
     return {cmp.rms_error / mean, cmp.maxerror / mean};
 }
 
-void run(benchmark::State& state, Case c)
+const OIIO::ImageBuf& inputOf(const Case& c) { return c.deep ? deepFrame() : focus::bench::frame(kWidth, kHeight); }
+
+/// What the peak is measured against: the flat frame's pixels, the deep frame's sample values.
+double inputBytes(const OIIO::ImageBuf& src)
 {
-    const OIIO::ImageBuf& src = c.deep ? deepFrame() : focus::bench::frame(kWidth, kHeight);
-    const double inputBytes = src.deep() ? inputDeepBytes(*src.deepdata()) : double(src.spec().image_bytes());
+    return src.deep() ? inputDeepBytes(*src.deepdata()) : double(src.spec().image_bytes());
+}
+
+focus::DefocusOptions optionsOf(const Case& c)
+{
     focus::DefocusOptions options;
     options.method = c.method;
     options.psf.kind = c.psf;
     if (c.merged >= 0)
         options.fftMergedLevels = c.merged;
+    return options;
+}
+
+void run(benchmark::State& state, Case c)
+{
+    const OIIO::ImageBuf& src = inputOf(c);
+    focus::DefocusOptions options = optionsOf(c);
     focus::DefocusStats stats;
     options.stats = &stats;
     OIIO::ImageBuf dst;
@@ -168,7 +185,7 @@ void run(benchmark::State& state, Case c)
     }
     Result r{c};
     r.cpuSeconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
-    r.peakOverInput = (Memory::peak() - before) / inputBytes;
+    r.peakOverInput = (Memory::peak() - before) / inputBytes(src);
     r.maxCoc_px = stats.maxCocDiameter_px;
     r.fftKernels = stats.fftKernels;
     if (c.method == focus::DefocusMethod::Layered && c.threads == 0) {
@@ -184,9 +201,10 @@ void run(benchmark::State& state, Case c)
 }
 
 /// Per input the scatter first (the fft runs' reference), then fft; at the largest circles of the flat disc
-/// frame also fft with other merged levels. Last, the flat disc frame on one and two threads at 4, 64 and
-/// 128 px, in three interleaved rounds (the fastest of each kept): this machine's speed drifts from minute to
-/// minute, and a ratio of two single runs minutes apart says more about the drift than about the threads.
+/// frame also fft with other merged levels. Then the flat frame's fft at 4 and 128 px twice more, side by side,
+/// and last the flat disc frame on one and two threads at 4, 64 and 128 px in three interleaved rounds: the
+/// ratios keep the fastest of three, since this machine's speed drifts from minute to minute and a ratio of two
+/// single runs minutes apart says more about the drift than about the aperture or the threads.
 void registerCases()
 {
     std::vector<Case> cases;
@@ -200,6 +218,10 @@ void registerCases()
                 for (int merged : {0, 1, 2, 4})
                     cases.push_back({deep, psf, d, focus::DefocusMethod::Fft, 0, merged});
             }
+    for (int round = 1; round < 3; ++round)  // the flat frame's 4 and 128 px cases again, side by side
+        for (focus::PsfKind psf : kPsfs)
+            for (double d : {4.0, 128.0})
+                cases.push_back({false, psf, d, focus::DefocusMethod::Fft, 0, -1, true});
     for (double d : kThreadCocDiameters_px)
         for (int round = 0; round < 3; ++round)
             for (int threads : {1, 2})
@@ -247,7 +269,7 @@ void printSummary()
                 "scatter", "MP/s", "x base", "cpu s", "fft", "MP/s", "x base", "cpu s", "speedup", "RMSE/mean",
                 "max/mean", "mem s", "mem f");
     for (const Result& r : results) {
-        if (r.c.method != focus::DefocusMethod::Fft || r.c.threads != 0)
+        if (r.c.method != focus::DefocusMethod::Fft || r.c.threads != 0 || r.c.again)
             continue;
         const std::string variant = r.c.merged >= 0 ? " m" + std::to_string(r.c.merged) : "";
         const Result* s = find(r.c.deep, r.c.psf, r.c.diameter_px, focus::DefocusMethod::Layered);
@@ -264,9 +286,9 @@ void printSummary()
             const Result* small = find(deep, psf, 4.0, focus::DefocusMethod::Fft);
             const Result* large = find(deep, psf, 128.0, focus::DefocusMethod::Fft);
             if (small && large)
-                std::printf("fft %s %-7s time(CoC 128 px) / time(CoC 4 px) = %.2f (cpu time %.2f)\n",
+                std::printf("fft %s %-7s time(CoC 128 px) / time(CoC 4 px) = %.2f (cpu time %.2f)%s\n",
                             deep ? "deep" : "flat", focus::psfKindName(psf), large->seconds / small->seconds,
-                            large->cpuSeconds / small->cpuSeconds);
+                            large->cpuSeconds / small->cpuSeconds, deep ? "" : ", fastest of 3 rounds");
         }
     for (double d : kThreadCocDiameters_px) {
         const Result* one = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 1);
@@ -277,11 +299,60 @@ void printSummary()
     }
 }
 
+/// The peak memory of one case over its input, measured in a child forked before any frame or thread exists:
+/// in one long process the heap that earlier cases left fragmented inflates the peaks of the later ones.
+double isolatedPeak(const Case& c)
+{
+    int channel[2];
+    if (pipe(channel) != 0)
+        return NAN;
+    const pid_t child = fork();
+    if (child == 0) {
+        close(channel[0]);
+        const OIIO::ImageBuf& src = inputOf(c);
+        OIIO::ImageBuf dst;
+        const double before = Memory::restart();
+        double peak = NAN;
+        if (focus::defocus(dst, src, lensFor(c.diameter_px), optionsOf(c), {}, c.threads))
+            peak = (Memory::peak() - before) / inputBytes(src);
+        const bool sent = write(channel[1], &peak, sizeof peak) == sizeof peak;
+        _exit(sent ? 0 : 1);
+    }
+    close(channel[1]);
+    double peak = NAN;
+    if (child < 0 || read(channel[0], &peak, sizeof peak) != sizeof peak)
+        peak = NAN;
+    close(channel[0]);
+    if (child > 0)
+        waitpid(child, nullptr, 0);
+    return peak;
+}
+
+void printIsolatedPeaks()
+{
+    std::printf("peak resident memory added by one run (output included) over the input's size (flat: RGBA+Z "
+                "float; deep: its samples' values), each run in a process of its own\n");
+    std::printf("%-5s %-7s %6s %9s %9s\n", "input", "psf", "CoC", "scatter", "fft");
+    for (bool deep : {false, true})
+        for (focus::PsfKind psf : kPsfs)
+            for (double d : {4.0, 128.0}) {
+                const double scatter = isolatedPeak({deep, psf, d, focus::DefocusMethod::Layered, 0});
+                const double fft = isolatedPeak({deep, psf, d, focus::DefocusMethod::Fft, 0});
+                std::printf("%-5s %-7s %6.0f %9.2f %9.2f\n", deep ? "deep" : "flat", focus::psfKindName(psf), d,
+                            scatter, fft);
+                std::fflush(stdout);
+            }
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
     focus::reexecWithHugePages(argv);  // as focustool runs
+    if (argc == 2 && std::string(argv[1]) == "--memory") {
+        printIsolatedPeaks();
+        return 0;
+    }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;
