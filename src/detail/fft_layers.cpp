@@ -83,10 +83,10 @@ private:
     int binWidth_, merged_, phases_, levels_ = 0;
 };
 
-/// Calls visit(g, level, weight) for each table that fragment i of the slab spreads with: one or two levels per
+/// Calls visit(g, level, weight) for each table that fragment i of `slab` spreads with: one or two levels per
 /// group (TableInterpolation::Linear gives two).
 template <class Visit>
-void forEachLevel(const SlabFragments& slab, size_t groups, uint32_t i, Visit&& visit)
+void forEachLevel(const FragmentRows& slab, size_t groups, uint32_t i, Visit&& visit)
 {
     for (size_t g = 0; g < groups; ++g) {
         const SampleLevel at = slab.level(i, g, groups);
@@ -137,15 +137,19 @@ std::vector<KernelUse> measureUses(const LayerJob& job, const KernelIndex& index
     std::vector<KernelUse> bandBounds(static_cast<size_t>(bands));
     OIIO::parallel_for(int64_t(0), int64_t(bands), [&](int64_t b) {
         std::vector<KernelUse> uses(size_t(index.size()));
-        for (int row = int(b) * kRowsPerBand; row < std::min(rows, int(b + 1) * kRowsPerBand); ++row)
-            for (uint32_t i = slab.rowStart[size_t(row)]; i < slab.rowStart[size_t(row) + 1]; ++i) {
-                const int ix = slab.x[i], iy = f.window.ybegin + row;
-                bandBounds[size_t(b)].add(floorDiv(ix, s), floorDiv(iy, s));
-                forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float) {
-                    uses[size_t(index.key(g, level, ix, iy, slab.inFront[i] != 0))].add(floorDiv(ix, s),
+        for (const FragmentRows* part : slab.parts()) {
+            if (part->size() == 0)
+                continue;
+            for (int row = int(b) * kRowsPerBand; row < std::min(rows, int(b + 1) * kRowsPerBand); ++row)
+                for (uint32_t i = part->rowStart[size_t(row)]; i < part->rowStart[size_t(row) + 1]; ++i) {
+                    const int ix = part->x[i], iy = f.window.ybegin + row;
+                    bandBounds[size_t(b)].add(floorDiv(ix, s), floorDiv(iy, s));
+                    forEachLevel(*part, job.groups->size(), i, [&](size_t g, int level, float) {
+                        uses[size_t(index.key(g, level, ix, iy, part->inFront[i] != 0))].add(floorDiv(ix, s),
                                                                                            floorDiv(iy, s));
-                });
-            }
+                    });
+                }
+        }
         bandUses[size_t(b)] = std::move(uses);
     }, parallelItems(job.nthreads));
     std::vector<KernelUse> uses(size_t(index.size()));
@@ -211,7 +215,7 @@ SlabPlan planSlab(const LayerJob& job, const KernelIndex& index, const TileGrid&
 
 /// A fragment's share of one convolution: its values · weight at output pixel (x, y).
 struct Contribution {
-    uint32_t fragment;
+    const float* values;
     int32_t kernel;
     float weight;
     int32_t x, y;
@@ -258,10 +262,10 @@ void sortByKernel(std::vector<Contribution>& in, std::vector<Contribution>& out,
 /// deposited at their pixels of the padded tile, transformed, multiplied by the kernel's spectrum and summed
 /// over kernels (conjugated, so that one more forward transform inverts the sum).
 void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& plan, const KernelIndex& index,
-                  const SlabFragments& slab, const OIIO::ROI& tile, Band& layer, TileScratch& t)
+                  const OIIO::ROI& tile, Band& layer, TileScratch& t)
 {
     const FftPlan& fft = *plan.fft;
-    const int n = fft.size(), C = job.field->channels.count();
+    const int n = fft.size();
     const size_t area = size_t(n) * size_t(n);
     const int ox = tile.xbegin - plan.radius, oy = tile.ybegin - plan.radius;  // the whole tile's, for any region
     const ChannelPairs pairs(*job.groups);
@@ -284,7 +288,7 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
                 const int px = c.x - ox, py = c.y - oy;
                 if (px < 0 || px >= n || py < 0 || py >= n)
                     continue;  // beyond the padding: its table does not reach the tile
-                const float* v = &slab.values[size_t(c.fragment) * size_t(C)];
+                const float* v = c.values;
                 Cf& at = t.image[size_t(py) * size_t(n) + size_t(px)];
                 at.re += c.weight * v[channels[2 * p]];
                 at.im += 2 * p + 1 < channels.size() ? c.weight * v[channels[2 * p + 1]] : 0.0f;
@@ -330,20 +334,21 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
     const int s = f.supersample, C = f.channels.count();
     t.contributions.clear();
     t.scales.resize(layout.widestGroup + 1);
-    forEachFragmentNear(f, slab, layer, plan.reach, [&](uint32_t i, int ix, int iy) {
-        const float* values = &slab.values[size_t(i) * size_t(C)];
-        const bool inFront = slab.inFront[i] != 0;
-        forEachLevel(slab, job.groups->size(), i, [&](size_t g, int level, float weight) {
-            const int kernel = plan.kernelOfKey[size_t(index.key(g, level, ix, iy, inFront))];
-            if (kernel < 0)
-                spreadLevel(*job.groups, layout, g, level, weight, ix, iy, s, inFront, values, t.scales.data(),
-                            layer);
-            else
-                t.contributions.push_back({i, kernel, weight, floorDiv(ix, s), floorDiv(iy, s)});
+    for (const FragmentRows* part : slab.parts())
+        forEachFragmentNear(f, *part, layer, plan.reach, [&](uint32_t i, int ix, int iy) {
+            const float* values = &part->values[size_t(i) * size_t(C)];
+            const bool inFront = part->inFront[i] != 0;
+            forEachLevel(*part, job.groups->size(), i, [&](size_t g, int level, float weight) {
+                const int kernel = plan.kernelOfKey[size_t(index.key(g, level, ix, iy, inFront))];
+                if (kernel < 0)
+                    spreadLevel(*job.groups, layout, g, level, weight, ix, iy, s, inFront, values, t.scales.data(),
+                                layer);
+                else
+                    t.contributions.push_back({values, kernel, weight, floorDiv(ix, s), floorDiv(iy, s)});
+            });
         });
-    });
     if (!t.contributions.empty())
-        convolveTile(job, layout, plan, index, slab, tile, layer, t);
+        convolveTile(job, layout, plan, index, tile, layer, t);
 }
 
 /// The part of a tile in the region: zero wide where they do not meet.

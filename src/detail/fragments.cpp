@@ -185,7 +185,7 @@ struct WriteSink {
     void fragment(int32_t slab, float radius_px, const float* values)
     {
         const size_t i = size_t(slab - field.slabs.front().slab);
-        SlabFragments& s = field.slabs[i];
+        FragmentRows& s = field.slabs[i].own;
         const uint32_t f = next[i]++;
         const size_t channels = size_t(field.channels.count());
         s.x[f] = x;
@@ -224,16 +224,17 @@ void allocateSlabs(const FragmentCensus& census, FragmentField& field, int nthre
     OIIO::parallel_for(int64_t(0), int64_t(S), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
         slab.slab = lo + int(i);
-        slab.rowStart.resize(R + 1);
+        FragmentRows& own = slab.own;
+        own.rowStart.resize(R + 1);
         uint32_t total = 0;
         for (size_t r = 0; r < R; ++r) {
-            slab.rowStart[r] = total;
+            own.rowStart[r] = total;
             total += counts[r * S + size_t(i)];
         }
-        slab.rowStart[R] = total;
-        slab.x.resize(total);
-        slab.radius_px.resize(total);
-        slab.values.resize(size_t(total) * size_t(channels));
+        own.rowStart[R] = total;
+        own.x.resize(total);
+        own.radius_px.resize(total);
+        own.values.resize(size_t(total) * size_t(channels));
     }, parallelItems(nthreads));
 }
 
@@ -251,7 +252,7 @@ void finishSlabs(FragmentField& field, int nthreads)
 {
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
-        for (float r : slab.radius_px)
+        for (float r : slab.own.radius_px)
             slab.maxAbsRadius_px = std::max(slab.maxAbsRadius_px, double(std::abs(r)));
     }, parallelItems(nthreads));
     for (const SlabFragments& slab : field.slabs)
@@ -338,7 +339,7 @@ bool buildFragments(const SampleBands& bands, const FragmentSettings& settings, 
             if (y != row) {
                 row = y;
                 for (size_t i = 0; i < next.size(); ++i)
-                    next[i] = field.slabs[i].rowStart[size_t(y - field.samplesWindow.ybegin) + rowOffset];
+                    next[i] = field.slabs[i].own.rowStart[size_t(y - field.samplesWindow.ybegin) + rowOffset];
             }
             WriteSink sink{field, next, x, field.unknownStart[pixelOf(field.samplesWindow, x, y)]};
             pixelFragments(deep, p, settings, scratch, sink);

@@ -6,6 +6,7 @@
 #pragma once
 #include <OpenImageIO/imagebuf.h>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -20,10 +21,9 @@ namespace focus::detail {
 /// A sample's own alpha at or above this hides everything behind it: opaque up to float rounding.
 constexpr float kOpaqueAlpha = 1.0f - 1e-5f;
 
-/// One slab's fragments, row by row over the field's window, in increasing x within a row.
-struct SlabFragments {
-    int slab = 0;
-    std::vector<uint32_t> rowStart;   ///< window rows + 1 offsets into the arrays below
+/// Fragments row by row over the field's window, in increasing x within a row.
+struct FragmentRows {
+    std::vector<uint32_t> rowStart;   ///< window rows + 1 offsets into the arrays below (empty: no fragments)
     std::vector<int32_t> x;
     std::vector<float> radius_px;     ///< signed CoC radius, output pixels; released once the levels are assigned
     std::vector<float> values;        ///< FragmentField::channels per fragment
@@ -33,8 +33,6 @@ struct SlabFragments {
     std::vector<int32_t> levels;
     std::vector<float> upperWeights;
     std::vector<uint8_t> inFront;
-    int maxTableRadius = 0;           ///< largest table any fragment spreads with
-    double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
 
     size_t size() const { return x.size(); }
     /// Fragment i's level in group g of `groups`.
@@ -42,6 +40,20 @@ struct SlabFragments {
     {
         return {levels[i * groups + g], upperWeights.empty() ? 0.0f : upperWeights[i * groups + g]};
     }
+};
+
+/// One slab's fragments: those of the samples and, apart, the in-filled estimates (merging the two would need a
+/// second copy of a frame-wide slab's arrays while the first still exists).
+struct SlabFragments {
+    int slab = 0;
+    FragmentRows own, fills;
+    int maxTableRadius = 0;           ///< largest table any fragment spreads with
+    double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
+
+    size_t size() const { return own.size() + fills.size(); }
+    /// The samples' fragments, then the fills.
+    std::array<const FragmentRows*, 2> parts() const { return {&own, &fills}; }
+    std::array<FragmentRows*, 2> parts() { return {&own, &fills}; }
 };
 
 /// Slabs of the depths that no sample of a pixel covers: (after, before) exclusive; before = INT32_MAX for "to

@@ -38,7 +38,7 @@ struct SlabGrid {
 };
 
 /// The pixels the slab's fragments occupy, grown by `margin` (no farther than the field's window).
-OIIO::ROI slabWindow(const FragmentField& field, const SlabFragments& slab, int margin)
+OIIO::ROI slabWindow(const FragmentField& field, const FragmentRows& slab, int margin)
 {
     OIIO::ROI box(INT_MAX, INT_MIN, INT_MAX, INT_MIN);
     for (int y = field.window.ybegin; y < field.window.yend; ++y) {
@@ -55,8 +55,8 @@ OIIO::ROI slabWindow(const FragmentField& field, const SlabFragments& slab, int 
 }
 
 /// The grid over `window`: the slab's fragments summed per pixel, what is known where.
-void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OIIO::ROI& window, SlabGrid& grid,
-                 int nthreads)
+void prepareGrid(const FragmentField& field, int slabNumber, const FragmentRows& slab, const OIIO::ROI& window,
+                 SlabGrid& grid, int nthreads)
 {
     grid.window = window;
     grid.channels = field.channels.count();
@@ -71,8 +71,8 @@ void prepareGrid(const FragmentField& field, const SlabFragments& slab, const OI
         std::vector<float> weight(size_t(window.width()), 0.0f);  // a row's fragments lie in its own row
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
-            grid.receives[p] = field.unknown(slab.slab, x, y);
-            grid.knownAt[p] = grid.receives[p] || !field.mostlySeen(slab.slab, x, y) ? kUnknown : 0;
+            grid.receives[p] = field.unknown(slabNumber, x, y);
+            grid.knownAt[p] = grid.receives[p] || !field.mostlySeen(slabNumber, x, y) ? kUnknown : 0;
         }
         const size_t row = size_t(y - field.window.ybegin);
         for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
@@ -195,79 +195,41 @@ bool isFill(const SlabGrid& grid, size_t p)
     return grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p];
 }
 
-/// One element of a merged row: the slab's own fragment `fragment`, or the grid's fill at `pixel` (input x).
-struct MergedPiece {
-    bool fill;
-    uint32_t fragment;
-    size_t pixel;
-    int x;
-};
-
-/// Row `row` of the slab with the grid's fills merged in, in increasing x (a pixel's own fragments before its
-/// fill): visit(place, piece) with place counting from `first`.
-template <class Visit>
-void mergeRow(const FragmentField& field, const SlabGrid& grid, const SlabFragments& slab, int row, uint32_t first,
-              Visit&& visit)
-{
-    uint32_t f = slab.rowStart[size_t(row)], out = first;
-    const uint32_t end = slab.rowStart[size_t(row) + 1];
-    const int y = field.window.ybegin + row;
-    if (y >= grid.window.ybegin && y < grid.window.yend)
-        for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
-            for (; f < end && slab.x[f] <= x; ++f)
-                visit(out++, MergedPiece{false, f, 0, slab.x[f]});
-            if (const size_t p = grid.index(x, y); isFill(grid, p))
-                visit(out++, MergedPiece{true, 0, p, x});
-        }
-    for (; f < end; ++f)
-        visit(out++, MergedPiece{false, f, 0, slab.x[f]});
-}
-
-/// array (`stride` elements per fragment) ← itself with the fills merged in, fill(piece, out) writing a fill's:
-/// one array at a time, so that the merge needs room for one merged array beside the slab, not a second slab.
-template <class T, class Fill>
-void mergeArray(const FragmentField& field, const SlabGrid& grid, const SlabFragments& slab,
-                const std::vector<uint32_t>& mergedStart, std::vector<T>& array, size_t stride, Fill&& fill,
-                int nthreads)
-{
-    std::vector<T> merged(size_t(mergedStart.back()) * stride);
-    OIIO::parallel_for(int64_t(0), int64_t(mergedStart.size() - 1), [&](int64_t row) {
-        mergeRow(field, grid, slab, int(row), mergedStart[size_t(row)], [&](uint32_t out, const MergedPiece& piece) {
-            T* to = &merged[size_t(out) * stride];
-            if (piece.fill)
-                fill(piece, to);
-            else
-                std::copy_n(&array[size_t(piece.fragment) * stride], stride, to);
-        });
-    }, parallelItems(nthreads));
-    array = std::move(merged);
-}
-
-/// The slab's fragments with the grid's filled pixels merged in, row by row in increasing x: the rows' sizes
-/// counted first, so that each row is then written by its own task into storage allocated once. Returns the
-/// number of fills.
-long long mergeFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
+/// slab.fills ← the grid's filled pixels, row by row in increasing x: the rows' sizes counted first, so that
+/// each row is then written by its own task into storage allocated once. Returns the number of fills.
+long long collectFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
 {
     const int C = grid.channels, rows = field.window.height();
-    std::vector<uint32_t> start(size_t(rows) + 1, 0);
+    const auto gridRow = [&](int row) {
+        const int y = field.window.ybegin + row;
+        return y >= grid.window.ybegin && y < grid.window.yend ? y : INT_MIN;
+    };
+    FragmentRows& fills = slab.fills;
+    fills.rowStart.assign(size_t(rows) + 1, 0);
     OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
         uint32_t n = 0;
-        mergeRow(field, grid, slab, int(row), 0, [&](uint32_t, const MergedPiece&) { ++n; });
-        start[size_t(row) + 1] = n;
+        if (const int y = gridRow(int(row)); y != INT_MIN)
+            for (int x = grid.window.xbegin; x < grid.window.xend; ++x)
+                n += isFill(grid, grid.index(x, y));
+        fills.rowStart[size_t(row) + 1] = n;
     }, parallelItems(nthreads));
     for (int row = 0; row < rows; ++row)
-        start[size_t(row) + 1] += start[size_t(row)];
-    mergeArray(field, grid, slab, start, slab.radius_px, 1,
-               [&](const MergedPiece& piece, float* to) { *to = grid.radius[piece.pixel]; }, nthreads);
-    mergeArray(field, grid, slab, start, slab.values, size_t(C),
-               [&](const MergedPiece& piece, float* to) { std::copy_n(&grid.values[piece.pixel * size_t(C)], C, to); },
-               nthreads);
-    // x last: the walk through the rows reads the slab's own x.
-    mergeArray(field, grid, slab, start, slab.x, 1, [](const MergedPiece& piece, int32_t* to) { *to = piece.x; },
-               nthreads);
-    const long long fills = (long long)start.back() - (long long)slab.rowStart.back();
-    slab.rowStart = std::move(start);
-    return fills;
+        fills.rowStart[size_t(row) + 1] += fills.rowStart[size_t(row)];
+    const size_t total = fills.rowStart.back();
+    fills.x.resize(total), fills.radius_px.resize(total), fills.values.resize(total * size_t(C));
+    OIIO::parallel_for(int64_t(0), int64_t(rows), [&](int64_t row) {
+        const int y = gridRow(int(row));
+        if (y == INT_MIN)
+            return;
+        uint32_t out = fills.rowStart[size_t(row)];
+        for (int x = grid.window.xbegin; x < grid.window.xend; ++x)
+            if (const size_t p = grid.index(x, y); isFill(grid, p)) {
+                fills.x[out] = x, fills.radius_px[out] = grid.radius[p];
+                std::copy_n(&grid.values[p * size_t(C)], C, &fills.values[size_t(out) * size_t(C)]);
+                ++out;
+            }
+    }, parallelItems(nthreads));
+    return (long long)total;
 }
 
 /// In-fills one slab; returns the number of fills.
@@ -275,7 +237,7 @@ long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps,
 {
     const int s = field.supersample;
     const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
-    prepareGrid(field, slab, slabWindow(field, slab, steps + reach), grid, nthreads);
+    prepareGrid(field, slab.slab, slab.own, slabWindow(field, slab.own, steps + reach), grid, nthreads);
     std::vector<size_t> ring = firstRing(grid, nthreads);
     for (int step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
@@ -284,7 +246,7 @@ long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps,
     for (size_t p : ring)  // queued for a ring past the last step: unknown after all
         grid.knownAt[p] = kUnknown;
     std::vector<size_t>().swap(ring);
-    return mergeFills(field, grid, slab, nthreads);
+    return collectFills(field, grid, slab, nthreads);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 
 namespace focus::detail {
 
-/// Adds in-filled fragments to every slab of `field`: onion-peeling from the pixels where the slab is known and
+/// Gives every slab of `field` its in-filled fragments (SlabFragments::fills): onion-peeling from the pixels where the slab is known and
 /// was mostly seen (holding fragments, or known to hold none, with at least half the pixel uncovered in front:
 /// a sliver of background beside an edge is one or two rays, too noisy to continue a surface from), each pixel
 /// of a ring taking the mean of the pixels known before it within the slab's own CoC radius (at least its

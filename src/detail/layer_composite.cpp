@@ -10,30 +10,43 @@
 
 namespace focus::detail {
 
+namespace {
+
+/// One part's levels (see assignFragmentLevels); `highest` ← per group the highest level used; whether any
+/// lookup interpolated.
+void assignLevels(FragmentRows& part, const std::vector<ChannelGroup>& groups, std::vector<int>& highest)
+{
+    const size_t G = groups.size();
+    part.levels.resize(part.size() * G);
+    part.upperWeights.assign(part.size() * G, 0.0f);
+    part.inFront.resize(part.size());
+    bool interpolated = false;
+    for (size_t f = 0; f < part.size(); ++f) {
+        part.inFront[f] = part.radius_px[f] < 0.0f;
+        for (size_t g = 0; g < G; ++g) {
+            const PsfBank::Location at = groups[g].bank->locate(std::abs(part.radius_px[f]));
+            part.levels[f * G + g] = at.level;
+            part.upperWeights[f * G + g] = at.upperWeight;
+            interpolated = interpolated || at.upperWeight > 0.0f;
+            highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
+        }
+    }
+    // What the spread needs of the radii is in the levels now; nearest-level lookups have no weights.
+    std::vector<float>().swap(part.radius_px);
+    if (!interpolated)
+        std::vector<float>().swap(part.upperWeights);
+}
+
+}  // namespace
+
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads)
 {
     const size_t G = groups.size();
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
-        slab.levels.resize(slab.size() * G);
-        slab.upperWeights.assign(slab.size() * G, 0.0f);
-        slab.inFront.resize(slab.size());
         std::vector<int> highest(G, 0);
-        bool interpolated = false;
-        for (size_t f = 0; f < slab.size(); ++f) {
-            slab.inFront[f] = slab.radius_px[f] < 0.0f;
-            for (size_t g = 0; g < G; ++g) {
-                const PsfBank::Location at = groups[g].bank->locate(std::abs(slab.radius_px[f]));
-                slab.levels[f * G + g] = at.level;
-                slab.upperWeights[f * G + g] = at.upperWeight;
-                interpolated = interpolated || at.upperWeight > 0.0f;
-                highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
-            }
-        }
-        // What the spread needs of the radii is in the levels now; nearest-level lookups have no weights.
-        std::vector<float>().swap(slab.radius_px);
-        if (!interpolated)
-            std::vector<float>().swap(slab.upperWeights);
+        for (FragmentRows* part : slab.parts())
+            assignLevels(*part, groups, highest);
         slab.maxTableRadius = 0;
         for (size_t g = 0; g < G; ++g)
             slab.maxTableRadius = std::max(slab.maxTableRadius, largestTableRadius(*groups[g].bank, highest[g]));
@@ -51,18 +64,19 @@ std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const
 
 namespace {
 
-/// One slab's fragments that reach the band, spread in the slab's row-major order.
+/// One slab's fragments that reach the band, spread part by part (the samples', then the fills) in row-major order.
 void spreadSlab(const LayerJob& job, const GroupLayout& layout, const SlabFragments& slab, Band& band)
 {
     const int C = job.field->channels.count();
     const size_t G = job.groups->size();
     std::vector<float> scales(layout.widestGroup + 1);
-    forEachFragmentNear(*job.field, slab, band, slab.maxTableRadius, [&](uint32_t i, int ix, int iy) {
-        const float* values = &slab.values[size_t(i) * size_t(C)];
-        for (size_t g = 0; g < G; ++g)
-            spreadSample(*job.groups, layout, g, slab.level(i, g, G), ix, iy, job.field->supersample,
-                         slab.inFront[i] != 0, values, scales.data(), band);
-    });
+    for (const FragmentRows* part : slab.parts())
+        forEachFragmentNear(*job.field, *part, band, slab.maxTableRadius, [&](uint32_t i, int ix, int iy) {
+            const float* values = &part->values[size_t(i) * size_t(C)];
+            for (size_t g = 0; g < G; ++g)
+                spreadSample(*job.groups, layout, g, part->level(i, g, G), ix, iy, job.field->supersample,
+                             part->inFront[i] != 0, values, scales.data(), band);
+        });
 }
 
 }  // namespace

@@ -29,10 +29,12 @@ struct LayerJob {
 };
 
 /// Calls visit(i, ix, iy) for each fragment i of `slab` (input position ix, iy) whose output pixel lies within
-/// `reach` output pixels of the band's rectangle, in the slab's row-major order.
+/// `reach` output pixels of the band's rectangle, in row-major order.
 template <class Visit>
-void forEachFragmentNear(const FragmentField& f, const SlabFragments& slab, const Band& band, int reach, Visit&& visit)
+void forEachFragmentNear(const FragmentField& f, const FragmentRows& slab, const Band& band, int reach, Visit&& visit)
 {
+    if (slab.size() == 0)
+        return;
     const int s = f.supersample;
     const int iy0 = std::max(f.window.ybegin, (band.y0 - reach) * s);
     const int iy1 = std::min(f.window.yend, (band.y1 + reach) * s);
