@@ -31,6 +31,17 @@ struct Side {
     std::vector<float> mean;
     float depth = 0.0f;
     int count = 0;
+
+    void reset(int channels)
+    {
+        mean.assign(size_t(channels), 0.0f);
+        depth = 0.0f, count = 0;
+    }
+};
+
+/// A thread's two sides, reused from pixel to pixel.
+struct SplitScratch {
+    Side same, farther;
 };
 
 class EdgeSplitter {
@@ -39,20 +50,23 @@ public:
                  int nthreads)
         : deep_(*samples.deepdata()), roi_(samples.roi()), channels_(deep_.channels()), z_(deep_.Z_channel()),
           alpha_(alphaChannel), alphaOf_(alphaChannels(samples.spec(), channels_ - 2, alphaChannel)),
-          samples_(samples), opaqueSlab_(roi_.npixels())
+          opaque_(roi_.npixels(), Neighbour{nullptr, 0})
     {
-        // Each pixel's slab once: every pixel is the neighbour of eight others.
+        // Each pixel's opaque sample and slab once: every pixel is the neighbour of eight others.
         OIIO::parallel_for(int64_t(roi_.ybegin), int64_t(roi_.yend), [&](int64_t y) {
             for (int x = roi_.xbegin; x < roi_.xend; ++x) {
-                const int64_t p = samples_.pixelindex(x, int(y), 0);
-                const bool opaque = deep_.samples(p) == 1 && deep_.deep_value(p, alpha_, 0) >= kOpaqueAlpha;
-                opaqueSlab_[size_t(p)] = opaque ? slabs.slab(coc.radius_px(deep_.deep_value(p, z_, 0))) : kNotOpaque;
+                const size_t p = index(x, int(y));
+                if (deep_.samples(int64_t(p)) != 1)
+                    continue;
+                const float* v = static_cast<const float*>(deep_.data_ptr(int64_t(p), 0, 0));
+                if (v[alpha_] >= kOpaqueAlpha)
+                    opaque_[p] = {v, slabs.slab(coc.radius_px(v[z_]))};
             }
         }, parallelItems(nthreads));
     }
 
     /// The split samples of pixel (x, y) appended to `out` (channels per sample); their count.
-    int split(int x, int y, std::vector<float>& out) const;
+    int split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const;
     /// Pixel (x, y)'s samples as they are, appended to `out`; their count.
     int keep(int x, int y, std::vector<float>& out) const;
 
@@ -72,24 +86,22 @@ private:
     OIIO::ROI roi_;
     int channels_, z_, alpha_;
     std::vector<int> alphaOf_;
-    const OIIO::ImageBuf& samples_;
-    static constexpr int kNotOpaque = INT_MIN;
-    std::vector<int> opaqueSlab_;  ///< per pixel, the slab of its one opaque sample, or kNotOpaque
+    size_t index(int x, int y) const
+    {
+        return size_t(y - roi_.ybegin) * size_t(roi_.width()) + size_t(x - roi_.xbegin);
+    }
+    std::vector<Neighbour> opaque_;  ///< per pixel, its one opaque sample and its slab, or {nullptr}
 };
 
 Neighbour EdgeSplitter::opaqueSample(int x, int y) const
 {
     if (!roi_.contains(x, y))
         return {nullptr, 0};
-    const int64_t p = samples_.pixelindex(x, y, 0);
-    if (opaqueSlab_[size_t(p)] == kNotOpaque)
-        return {nullptr, 0};
-    return {static_cast<const float*>(deep_.data_ptr(p, 0, 0)), opaqueSlab_[size_t(p)]};
+    return opaque_[index(x, y)];
 }
 
 void EdgeSplitter::accumulate(Side& side, const Neighbour& n) const
 {
-    side.mean.resize(size_t(channels_), 0.0f);
     for (int c = 0; c < channels_; ++c)
         side.mean[size_t(c)] += n.values[c];
     side.depth += n.values[z_];
@@ -145,7 +157,7 @@ void EdgeSplitter::writeSplit(const float* c, const Side& same, const Side& fart
 
 int EdgeSplitter::keep(int x, int y, std::vector<float>& out) const
 {
-    const int64_t p = samples_.pixelindex(x, y, 0);
+    const int64_t p = int64_t(index(x, y));
     const int n = deep_.samples(p);
     if (n > 0) {
         const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
@@ -154,13 +166,14 @@ int EdgeSplitter::keep(int x, int y, std::vector<float>& out) const
     return n;
 }
 
-int EdgeSplitter::split(int x, int y, std::vector<float>& out) const
+int EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const
 {
     const Neighbour centre = opaqueSample(x, y);
     const auto keep = [&]() { return this->keep(x, y, out); };
     if (!centre.values)
         return keep();
-    Side same, farther;
+    Side &same = scratch.same, &farther = scratch.farther;
+    same.reset(channels_), farther.reset(channels_);
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
             const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0};
@@ -193,10 +206,11 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
     std::vector<unsigned> counts(roi.npixels());
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
         const size_t r = size_t(y - roi.ybegin);
+        SplitScratch scratch;
         for (int x = roi.xbegin; x < roi.xend; ++x) {
             const bool splits = !region.defined() || region.contains(x, int(y));
             counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] =
-                unsigned(splits ? splitter.split(x, int(y), rows[r]) : splitter.keep(x, int(y), rows[r]));
+                unsigned(splits ? splitter.split(x, int(y), rows[r], scratch) : splitter.keep(x, int(y), rows[r]));
         }
     }, parallelItems(nthreads));
     const long long split = std::count(counts.begin(), counts.end(), 2u);
