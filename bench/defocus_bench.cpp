@@ -12,7 +12,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
-#include "focus/huge_pages.h"
+#include "focus/tuned_heap.h"
 
 namespace {
 
@@ -93,7 +93,7 @@ public:
 
 int main(int argc, char** argv)
 {
-    focus::reexecWithHugePages(argv);  // as focustool runs
+    focus::reexecWithTunedHeap(argv);  // as focustool runs
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

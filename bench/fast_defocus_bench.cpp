@@ -26,7 +26,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
-#include "focus/huge_pages.h"
+#include "focus/tuned_heap.h"
 
 namespace {
 
@@ -348,7 +348,7 @@ void printIsolatedPeaks()
 
 int main(int argc, char** argv)
 {
-    focus::reexecWithHugePages(argv);  // as focustool runs
+    focus::reexecWithTunedHeap(argv);  // as focustool runs
     if (argc == 2 && std::string(argv[1]) == "--memory") {
         printIsolatedPeaks();
         return 0;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "focus/huge_pages.h"
+#include "focus/tuned_heap.h"
 #include "focus/refocus.h"
 #include "focus/render.h"
 #include "focus/scene.h"
@@ -198,7 +198,7 @@ BENCHMARK_CAPTURE(BM_AdaptiveAgainstUniform, weta, true, "", 0.0, 0.0)
 
 int main(int argc, char** argv)
 {
-    focus::reexecWithHugePages(argv);  // as focustool runs
+    focus::reexecWithTunedHeap(argv);  // as focustool runs
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;

@@ -95,8 +95,8 @@ struct Command {
     std::string help;        ///< one line
     std::vector<std::pair<std::string, std::string>> modifiers;  ///< key, help; others are rejected
     Run run;
-    /// A pass over whole frames (defocus, refocus, render…): focustool then runs on huge pages (huge_pages.h),
-    /// which such a pass's hundreds of MB of fresh memory repay, where a --lensinfo would only pay the restart.
+    /// A pass over whole frames (defocus, refocus, render…): focustool then runs with glibc's heap tuned
+    /// (tuned_heap.h), which such a pass's hundreds of MB repay, where a --lensinfo would only pay the restart.
     bool wholeFrame = false;
 };
 

@@ -3,7 +3,7 @@
 // Exit status: 0 done, 1 a command failed (bad input, bad value), 2 the command line does not parse. Every
 // failure is one line on stderr naming the file and the problem; a signal is never the way out of a bad file.
 #include "focus/command.h"
-#include "focus/huge_pages.h"
+#include "focus/tuned_heap.h"
 #include "focus/image_io.h"
 
 #include <OpenImageIO/argparse.h>
@@ -127,7 +127,7 @@ int main(int argc, const char** argv)
     const std::vector<std::string> pluginProblems =
         pluginPath ? focus::loadPlugins(pluginPath, registry) : std::vector<std::string>{};
     if (runsWholeFramePass(argc, argv, registry))  // before any warning: the run it starts prints them
-        focus::reexecWithHugePages(const_cast<char* const*>(argv));
+        focus::reexecWithTunedHeap(const_cast<char* const*>(argv));
     for (const std::string& problem : pluginProblems)
         std::cerr << "focustool: warning: " << problem << "\n";
 

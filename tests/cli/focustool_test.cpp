@@ -26,10 +26,10 @@ TEST(Focustool, LensInfoPrintsTable1RowAsJson)
     EXPECT_NEAR(j.at("depth_of_field_mm").get<double>(), 849, 1.5);
 }
 
-TEST(Focustool, RunsTheSameOnHugePagesAndWithout)
+TEST(Focustool, RunsTheSameWithTheHeapTunedAndWithout)
 {
-    // A whole-frame pass makes focustool run itself again with glibc.malloc.hugetlb=1 (huge_pages.h): argv must
-    // survive the exec, a user's own GLIBC_TUNABLES be kept, and FOCUS_HUGE_PAGES=0 skip it, all giving the
+    // A whole-frame pass makes focustool run itself again with glibc's heap tuned (tuned_heap.h): argv must
+    // survive the exec, a user's own GLIBC_TUNABLES be kept, and FOCUS_TUNED_HEAP=0 skip it, all giving the
     // same bytes.
     const std::string dir = scratchDir();
     const auto defocus = [&](const std::string& name, const std::vector<std::string>& env) {
@@ -41,7 +41,7 @@ TEST(Focustool, RunsTheSameOnHugePagesAndWithout)
     };
     const std::string plain = defocus("plain", {});
     for (const auto& [name, env] : std::vector<std::pair<std::string, std::vector<std::string>>>{
-             {"optout", {"FOCUS_HUGE_PAGES=0"}},
+             {"optout", {"FOCUS_TUNED_HEAP=0"}},
              {"theirs", {"GLIBC_TUNABLES=glibc.malloc.tcache_count=0"}},
              {"off", {"GLIBC_TUNABLES=glibc.malloc.hugetlb=0"}}}) {
         OIIO::ImageBuf a(plain), b(defocus(name, env));
