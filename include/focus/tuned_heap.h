@@ -1,13 +1,13 @@
 // glibc's heap tuned for whole-frame passes, which glibc reads only when a program starts. One 1080p refocus
 // allocates a few hundred MB, much of it in short-lived buffers of a few MB per band of rows and per thread. On
 // glibc's defaults those buffers are returned to the kernel when freed and faulted in again by the next band,
-// and every return interrupts the other thread to flush its TLB: two threads ran slower than one
-// (bench/fast_defocus_bench, flat 4 px: 1.6 s on two, 1.4 s on one; 0.7 s on two with the heap tuned). So:
+// and every return interrupts the other thread to flush its TLB: two threads ran slower than one (the bench's
+// flat frame at 4 px in a fresh process: 1.6 s on two, 1.4 s on one; 0.7 s on two with the heap tuned). So:
 //   glibc.malloc.hugetlb=1           the heap on 2 MiB transparent huge pages (fewer faults);
 //   glibc.malloc.mmap_threshold=32M  allocations below 32 MiB come from the heap, which reuses them;
 //   glibc.malloc.trim_threshold=256M the heap keeps up to 256 MiB of freed memory for reuse.
 // Allocations of 32 MiB and more (a frame's arrays) are still mapped and returned when freed: the peak is what
-// is live, within a few tenths of the input's size.
+// is what is live plus what the heap keeps: 0.15–0.6× the flat input's size more (bench --memory).
 #pragma once
 
 namespace focus {
