@@ -24,7 +24,10 @@ struct PixelValues {
           channels(deep.channels())
     {
     }
-    float operator()(int sample, int channel) const { return first[size_t(sample) * size_t(channels) + size_t(channel)]; }
+    float operator()(int sample, int channel) const
+    {
+        return first[size_t(sample) * size_t(channels) + size_t(channel)];
+    }
 };
 
 /// The pixel's samples with every volume sample cut where slabs meet, so that each lies in one slab: `deep`'s
@@ -294,7 +297,7 @@ bool countFragments(const SampleBands& bands, const FragmentSettings& settings, 
     census.rowSlabs.resize(size_t(window.height()));
     census.unknownCounts.assign(window.npixels() + 1, 0);
     census.hiddenBehind.assign(window.npixels(), INT32_MAX);
-    std::vector<RadiusRange> bandRange(size_t(window.height()), RadiusRange{INFINITY, 0.0});
+    std::vector<RadiusRange> bandRange(size_t(window.height()), RadiusRange{INFINITY, 0.0});  // at a band's first row
     const auto count = [&](const OIIO::ImageBuf& samples, int ybegin, int yend) {
         bandRange[size_t(ybegin - window.ybegin)] = bandRadii(samples, ybegin, yend, *settings.coc);
         PixelScratch scratch;
@@ -327,6 +330,7 @@ bool buildFragments(const SampleBands& bands, const FragmentSettings& settings, 
     field.supersample = settings.supersample;
     field.channels = settings.channels;
     allocateSlabs(census, field, nthreads);
+    std::vector<std::vector<std::pair<int32_t, uint32_t>>>().swap(census.rowSlabs);
     allocateRecords(census, field);
     if (field.slabs.empty())
         return true;

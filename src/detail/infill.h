@@ -10,14 +10,14 @@
 
 namespace focus::detail {
 
-/// Gives every slab of `field` its in-filled fragments (SlabFragments::fills): onion-peeling from the pixels where the slab is known and
-/// was mostly seen (holding fragments, or known to hold none, with at least half the pixel uncovered in front:
-/// a sliver of background beside an edge is one or two rays, too noisy to continue a surface from), each pixel
-/// of a ring taking the mean of the pixels known before it within the slab's own CoC radius (at least its
-/// 8-neighbours, at most 4 output pixels away; the known-empty ones count as zero), for as many rings as its
-/// spread can reveal: the widest circle in front of the slab plus the slab's own, in input
-/// pixels. Unknown pixels receive the estimate as a fragment; the thinly seen ones keep their own fragments and
-/// only pass the estimate on. Deterministic for any nthreads.
+/// Gives every slab of `field` its in-filled fragments (SlabFragments::fills): onion-peeling from the pixels where
+/// the slab is known and was mostly seen (holding fragments, or known to hold none, with at least half the pixel
+/// uncovered in front: a sliver of background beside an edge is one or two rays, too noisy to continue a surface
+/// from), each pixel of a ring taking the mean of the pixels known before it within the slab's own CoC radius (at
+/// least its 8-neighbours, at most 4 output pixels away; the known-empty ones count as zero), for as many rings as
+/// its spread can reveal: the widest circle in front of the slab plus the slab's own, in input pixels. Unknown
+/// pixels receive the estimate as a fragment; the thinly seen ones keep their own fragments and only pass the
+/// estimate on. Deterministic for any nthreads.
 void inFill(FragmentField& field, int nthreads);
 
 }  // namespace focus::detail

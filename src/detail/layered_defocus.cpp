@@ -1,7 +1,5 @@
 #include "detail/layered_defocus.h"
 
-#include <OpenImageIO/deepdata.h>
-#include <OpenImageIO/parallel.h>
 #include <OpenImageIO/timer.h>
 
 #include <algorithm>
@@ -12,9 +10,8 @@
 #include "detail/fft_layers.h"
 #include "detail/fragments.h"
 #include "detail/infill.h"
-#include "detail/sample_bands.h"
 #include "detail/layer_composite.h"
-#include "detail/parallel.h"
+#include "detail/sample_bands.h"
 #include "focus/samples.h"
 
 namespace focus::detail {
