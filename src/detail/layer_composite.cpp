@@ -12,8 +12,8 @@ namespace focus::detail {
 
 namespace {
 
-/// One part's levels (see assignFragmentLevels); `highest` ← per group the highest level used; whether any
-/// lookup interpolated.
+/// One part's levels (see assignFragmentLevels), its radii released after; `highest` ← per group the highest
+/// level used.
 void assignLevels(FragmentRows& part, const std::vector<ChannelGroup>& groups, std::vector<int>& highest)
 {
     const size_t G = groups.size();

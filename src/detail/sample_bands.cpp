@@ -13,7 +13,7 @@ namespace {
 
 /// Rows per band: small enough that a band's samples stay in cache and the threads share many bands, large
 /// enough that the split's neighbour rows (converted twice) cost little.
-constexpr int kBandRows = 32;
+constexpr int kSampleBandRows = 32;
 
 }  // namespace
 
@@ -50,11 +50,11 @@ bool SampleBands::prepare(std::string& error)
 
 bool SampleBands::forEach(const Visit& visit, int nthreads, std::string& error, BandStats* stats) const
 {
-    const size_t bands = size_t(std::max(0, (window_.height() + kBandRows - 1) / kBandRows));
+    const size_t bands = size_t(std::max(0, (window_.height() + kSampleBandRows - 1) / kSampleBandRows));
     std::vector<BandStats> bandStats(bands);
     std::vector<std::string> errors(bands);
     OIIO::parallel_for(int64_t(0), int64_t(bands), [&](int64_t b) {
-        const int y0 = window_.ybegin + int(b) * kBandRows, y1 = std::min(window_.yend, y0 + kBandRows);
+        const int y0 = window_.ybegin + int(b) * kSampleBandRows, y1 = std::min(window_.yend, y0 + kSampleBandRows);
         const int h0 = std::max(window_.ybegin, y0 - halo()), h1 = std::min(window_.yend, y1 + halo());
         BandStats& own = bandStats[size_t(b)];
         OIIO::ImageBuf samples;
