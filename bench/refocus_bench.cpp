@@ -20,8 +20,8 @@
 
 namespace {
 
-constexpr int kReferenceSpp = 1024;
-constexpr int kLargestSpp = 512;
+constexpr int kReferenceSpp = 2048;
+constexpr int kLargestSpp = 4096;
 
 struct Case {
     std::string name;
@@ -32,7 +32,7 @@ struct Case {
 
 struct Result {
     std::string name;
-    double quality = 0.0, adaptiveRmse = 0.0, matchedSpp = 0.0, rayRatio = 0.0, timeRatio = 0.0;
+    double quality = 0.0, adaptiveRmse = 0.0, matchedSpp = 0.0, rayRatio = 0.0, timeRatio = 0.0, bound = 0.0;
     long long adaptiveRays = 0, imageSamples = 0;
     std::string note;
 };
@@ -95,24 +95,92 @@ bool wetaCase(Case& c, std::string& why)
     return true;
 }
 
-/// RMS error of R, G, B over roi less a margin of a sixteenth of its width: rays from the frame's edge leave
-/// it, a steep fall-off neither sampler is about.
-double rmse(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const OIIO::ROI& roi)
+/// The pixels compared: roi less a margin of a sixteenth of its width (rays from the frame's edge leave it, a
+/// steep fall-off neither sampler is about), R, G, B.
+OIIO::ROI compared(const OIIO::ROI& roi)
 {
     const int margin = roi.width() / 16;
-    const OIIO::ROI interior(roi.xbegin + margin, roi.xend - margin, roi.ybegin + margin, roi.yend - margin, 0, 1,
-                             0, 3);
-    return OIIO::ImageBufAlgo::compare(a, b, 0.0f, 0.0f, interior).rms_error;
+    return OIIO::ROI(roi.xbegin + margin, roi.xend - margin, roi.ybegin + margin, roi.yend - margin, 0, 1, 0, 3);
 }
 
-bool run(const Case& c, bool adaptive, double parameter, OIIO::ImageBuf& out, focus::RefocusStats& stats)
+/// The reference: two uniform runs of kReferenceSpp with other seeds, averaged, and the mean square of its own
+/// noise, |r₁ − r₂|²/4. A reference is a Monte Carlo estimate too (bokeh's highlights leave 0.02 RMS at 1024
+/// spp): its noise adds to every error measured against it, and is taken out (errorAgainst).
+struct Reference {
+    OIIO::ImageBuf image;
+    double noiseMeanSquare = 0.0;
+};
+
+/// RMS error against the reference's expectation: E|a − r|² = |a − t|² + E|r − t|² for independent noise.
+double errorAgainst(const OIIO::ImageBuf& a, const Reference& reference, const OIIO::ROI& roi)
+{
+    const double rms = OIIO::ImageBufAlgo::compare(a, reference.image, 0.0f, 0.0f, compared(roi)).rms_error;
+    return std::sqrt(std::max(0.0, rms * rms - reference.noiseMeanSquare));
+}
+
+bool run(const Case& c, bool adaptive, double parameter, OIIO::ImageBuf& out, focus::RefocusStats& stats,
+         uint32_t seed = 0)
 {
     focus::RefocusOptions options;
+    options.seed = seed;
     options.adaptive = adaptive;
     options.spp = int(parameter);
     options.frequency.quality = parameter;
     options.stats = &stats;
     return focus::refocus(out, c.deep, c.lens, options, c.roi);
+}
+
+/// Per compared pixel, the variance of one ray's R, G, B (their mean) about the pixel's value: from kOneRayRuns
+/// uniform runs of one ray each, seeded apart.
+std::vector<double> oneRayVariance(const Case& c)
+{
+    constexpr int kOneRayRuns = 64;
+    const OIIO::ROI in = compared(c.roi);
+    std::vector<double> sum(size_t(in.npixels()) * 3, 0.0), squares(sum.size(), 0.0);
+    for (int k = 0; k < kOneRayRuns; ++k) {
+        OIIO::ImageBuf image;
+        focus::RefocusStats stats;
+        run(c, false, 1, image, stats, 100 + uint32_t(k));
+        size_t i = 0;
+        for (OIIO::ImageBuf::ConstIterator<float> it(image, in); !it.done(); ++it)
+            for (int ch = 0; ch < 3; ++ch, ++i)
+                sum[i] += it[ch], squares[i] += double(it[ch]) * it[ch];
+    }
+    std::vector<double> variance(size_t(in.npixels()), 0.0);
+    for (size_t i = 0; i < sum.size(); ++i) {
+        const double mean = sum[i] / kOneRayRuns;
+        variance[i / 3] += std::max(0.0, squares[i] / kOneRayRuns - mean * mean) / 3.0 * kOneRayRuns
+                           / (kOneRayRuns - 1);
+    }
+    return variance;
+}
+
+/// The most any per-pixel allocation of rays could save against uniform spp N, knowing every pixel's one-ray
+/// variance V: at least one ray per pixel, n ∝ √V elsewhere (the fewest rays for a mean square error of
+/// mean(V)/N when error falls as 1/n), N·pixels / Σn. What adaptive lens sampling can reach at best, unless it
+/// shares rays between pixels.
+double perPixelBound(const std::vector<double>& variance, double uniformSpp)
+{
+    double meanVariance = 0.0;
+    for (double v : variance)
+        meanVariance += v / double(variance.size());
+    const double target = meanVariance / uniformSpp;
+    auto allocate = [&](double scale, double* error) {
+        double total = 0.0, squares = 0.0;
+        for (double v : variance) {
+            const double n = std::max(1.0, scale * std::sqrt(v));
+            total += n, squares += v / n;
+        }
+        *error = squares / double(variance.size());
+        return total;
+    };
+    double low = 1e-6, high = 1e9, error = 0.0;
+    for (int i = 0; i < 200; ++i) {
+        const double mid = std::sqrt(low * high);
+        allocate(mid, &error);
+        (error > target ? low : high) = mid;
+    }
+    return uniformSpp * double(variance.size()) / allocate(high, &error);
 }
 
 /// One uniform run of the doubling ladder.
@@ -154,18 +222,21 @@ void BM_AdaptiveAgainstUniform(benchmark::State& state, bool weta, const char* f
         return;
     }
     for (auto _ : state) {
-        OIIO::ImageBuf reference, image;
+        OIIO::ImageBuf first, second, image;
         focus::RefocusStats stats;
-        if (!run(c, false, kReferenceSpp, reference, stats)) {
-            state.SkipWithError(reference.geterror().c_str());
+        if (!run(c, false, kReferenceSpp, first, stats, 1) || !run(c, false, kReferenceSpp, second, stats, 2)) {
+            state.SkipWithError(first.geterror().c_str());
             return;
         }
-        std::vector<Rung> ladder;
-        for (int spp = 1; spp <= kLargestSpp; spp *= 2) {
-            run(c, false, spp, image, stats);
-            ladder.push_back({double(spp), rmse(image, reference, c.roi), stats.seconds});
-        }
-        const long long pixels = stats.image_samples;
+        Reference reference;
+        OIIO::ImageBufAlgo::add(reference.image, first, second);
+        OIIO::ImageBufAlgo::mul(reference.image, reference.image, 0.5f);
+        const double halves = OIIO::ImageBufAlgo::compare(first, second, 0.0f, 0.0f, compared(c.roi)).rms_error;
+        reference.noiseMeanSquare = halves * halves / 4.0;
+        std::printf("%s: reference (uniform %d spp, two seeds) noise %.5f RMS, taken out of every error\n",
+                    c.name.c_str(), 2 * kReferenceSpp, std::sqrt(reference.noiseMeanSquare));
+        std::vector<Result> adaptive;
+        std::vector<focus::RefocusStats> adaptiveStats;
         for (double quality : kQualities) {
             Result r;
             r.name = c.name;
@@ -174,12 +245,30 @@ void BM_AdaptiveAgainstUniform(benchmark::State& state, bool weta, const char* f
                 state.SkipWithError(image.geterror().c_str());
                 return;
             }
-            r.adaptiveRmse = rmse(image, reference, c.roi);
+            r.adaptiveRmse = errorAgainst(image, reference, c.roi);
             r.adaptiveRays = stats.lens_rays;
             r.imageSamples = stats.image_samples;
-            match(ladder, pixels, stats, r);
-            state.counters["lens_ray_ratio_k" + std::to_string(int(quality))] = r.rayRatio;
-            state.counters["time_ratio_k" + std::to_string(int(quality))] = r.timeRatio;
+            adaptive.push_back(r);
+            adaptiveStats.push_back(stats);
+        }
+        // The ladder climbs until it is below every adaptive error (or at kLargestSpp).
+        double lowest = adaptive.front().adaptiveRmse;
+        for (const Result& r : adaptive)
+            lowest = std::min(lowest, r.adaptiveRmse);
+        std::vector<Rung> ladder;
+        for (int spp = 1; spp <= kLargestSpp && (ladder.empty() || ladder.back().rmse > lowest); spp *= 2) {
+            run(c, false, spp, image, stats);
+            ladder.push_back({double(spp), errorAgainst(image, reference, c.roi), stats.seconds});
+        }
+        const long long pixels = stats.image_samples;
+        const std::vector<double> variance = oneRayVariance(c);
+        for (size_t i = 0; i < adaptive.size(); ++i) {
+            Result& r = adaptive[i];
+            match(ladder, pixels, adaptiveStats[i], r);
+            if (r.matchedSpp > 0.0)
+                r.bound = perPixelBound(variance, r.matchedSpp);
+            state.counters["lens_ray_ratio_k" + std::to_string(int(r.quality))] = r.rayRatio;
+            state.counters["time_ratio_k" + std::to_string(int(r.quality))] = r.timeRatio;
             results().push_back(r);
         }
     }
@@ -203,13 +292,13 @@ int main(int argc, char** argv)
     if (benchmark::ReportUnrecognizedArguments(argc, argv))
         return 1;
     benchmark::RunSpecifiedBenchmarks();
-    std::printf("\nAdaptive against uniform refocus at equal RMSE (reference: uniform spp=%d; ratios from this "
-                "run):\n", kReferenceSpp);
+    std::printf("\nAdaptive against uniform refocus at equal RMSE (reference: uniform spp=%d, its noise "
+                "taken out; ratios from this run):\n", 2 * kReferenceSpp);
     for (const Result& r : results())
         std::printf("  %-18s k=%-5g adaptive RMSE %.5f, %lld image samples, %lld lens rays; matching uniform spp "
-                    "%.1f: lens rays %.2f x, time %.2f x %s\n",
+                    "%.1f: lens rays %.2f x (per-pixel bound %.1f x), time %.2f x %s\n",
                     r.name.c_str(), r.quality, r.adaptiveRmse, r.imageSamples, r.adaptiveRays, r.matchedSpp,
-                    r.rayRatio, r.timeRatio, r.note.c_str());
+                    r.rayRatio, r.bound, r.timeRatio, r.note.c_str());
     benchmark::Shutdown();
     return 0;
 }

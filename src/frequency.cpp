@@ -32,14 +32,19 @@ void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid,
         for (int x = 0; x < w; ++x) {
             const size_t i = size_t(y) * w + x;
             const double xi = bandwidth[i], sigma2 = variance[i];
-            const double lensSamples = std::ceil(options.quality * std::pow(sigma2, 1.0 / 1.5));  // eq. 6
             const float pixel[4] = {float(xi), float(4.0 * xi * xi),  // eq. 5, per pixel
-                                    float(sigma2), float(std::clamp(lensSamples, 1.0, double(options.maxLensSamples)))};
+                                    float(sigma2), float(lensSampleCount(sigma2, options))};
             dst.setpixel(spec.x + x, spec.y + y, pixel, 4);
         }
 }
 
 }  // namespace
+
+int lensSampleCount(double variance, const FrequencyOptions& options)
+{
+    const double n = std::ceil(options.quality * std::pow(std::max(0.0, variance), 1.0 / 1.5));
+    return int(std::clamp(n, 1.0, double(std::max(1, options.maxLensSamples))));
+}
 
 bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options,
                    OIIO::ROI roi, int nthreads)

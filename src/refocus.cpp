@@ -13,7 +13,6 @@
 #include "detail/freq_maps.h"
 #include "detail/parallel.h"
 #include "detail/refocus_adaptive.h"
-#include "detail/sampling.h"
 
 namespace focus {
 
@@ -40,15 +39,10 @@ long long refocusUniform(OIIO::ImageBuf& out, const detail::DeepRayMarcher& marc
         const int y = int(y64);
         std::vector<double> sum(nch);
         for (int x = roi.xbegin; x < roi.xend; ++x) {
-            const uint32_t filmPattern = detail::hashPixel(x, y, options.seed, 1);
-            const uint32_t lensPattern = detail::hashPixel(x, y, options.seed, 2);
-            std::fill(sum.begin(), sum.end(), 0.0);
-            for (int s = 0; s < n; ++s)
-                marcher.trace(Imath::V2d(x, y) + detail::correlatedMultiJitter(s, n, filmPattern),
-                              detail::concentricDisc(detail::correlatedMultiJitter(s, n, lensPattern)), sum.data());
+            marcher.tracePixel(x, y, n, options.seed, 1, sum.data());
             float* pixel = static_cast<float*>(out.pixeladdr(x, y));
             for (size_t c = 0; c < nch; ++c)
-                pixel[c] = float(sum[c] / n);
+                pixel[c] = float(sum[c]);
         }
     }, detail::parallelItems(nthreads));
     return (long long)roi.npixels() * n;
@@ -64,6 +58,8 @@ std::string validate(const Lens& lens, const RefocusOptions& options)
         return "quality k must be positive";
     if (options.adaptive && options.neighbours < 1)
         return "neighbours must be at least 1 (got " + std::to_string(options.neighbours) + ")";
+    if (options.adaptive && options.pilotRays < 1)
+        return "pilot rays must be at least 1 (got " + std::to_string(options.pilotRays) + ")";
     if (!(options.minDensity > 0.0))
         return "the least image-sample density must be positive";
     return {};

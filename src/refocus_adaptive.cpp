@@ -9,11 +9,16 @@
 #include "detail/gaussian_splat.h"
 #include "detail/importance_sampling.h"
 #include "detail/parallel.h"
-#include "detail/sampling.h"
 
 namespace focus::detail {
 
 namespace {
+
+/// The share of the predicted σ² that stays a floor under the measured one. The prediction bounds the variance
+/// from above and runs 5–9× over it at the median (§4.1's validation, README), so a sixteenth of it is rarely
+/// more than the truth; but a pilot of a few rays can miss a small bright source over the lens entirely (a
+/// highlight a thousandth of the disc), which the spectrum's energy does not miss.
+constexpr double kPredictionFloor = 1.0 / 16.0;
 
 /// Channel `name` of the frequency maps at pixel (x, y), clamped to the maps' data window.
 class MapReader {
@@ -31,6 +36,38 @@ private:
     int channel_;
 };
 
+/// What the estimator asks of one sampled pixel: its m image samples, eq. 6's n and the σ² it came from.
+struct PixelBudget {
+    int imageSamples, lensSamples;
+    double variance;
+    /// The pixel's m image samples share its n lens rays, one ray each at least: m·⌈n/m⌉.
+    int rays(int n) const { return imageSamples * ((std::max(n, 1) + imageSamples - 1) / imageSamples); }
+};
+
+/// mean ← the pixel's box-filtered value (§3.4.2). An image sample estimates what its pixel sees, the box over
+/// its area that a camera's pixel (and the uniform reference) integrates, not the radiance at one film point;
+/// the m samples a pixel draws (ρ ≥ 1) are its rays' film points, stratified with their lens points. The rays
+/// eq. 6 predicts are traced first, at most options.pilotRays of them; with `refine`, the variance those rays
+/// measure (over the pixel's area and the lens) sets eq. 6's n once more, the prediction·kPredictionFloor under
+/// it, and the rays it asks for beyond the first are added. Returns the rays traced.
+int estimatePixel(const DeepRayMarcher& marcher, const Imath::V2i& p, const PixelBudget& budget,
+                  const FrequencyOptions& frequency, const RefocusOptions& options, double* mean, double* more)
+{
+    const int predicted = budget.rays(budget.lensSamples);
+    const int first = options.refine ? std::min(predicted, budget.rays(options.pilotRays)) : predicted;
+    const double measured = marcher.tracePixel(p.x, p.y, first, options.seed, 4, mean);
+    if (!options.refine)
+        return first;
+    const double variance = std::max(measured, budget.variance * kPredictionFloor);
+    const int wanted = budget.rays(lensSampleCount(variance, frequency));
+    if (wanted <= first)
+        return first;
+    marcher.tracePixel(p.x, p.y, wanted - first, options.seed, 6, more);
+    for (size_t c = 0; c < marcher.channels().size(); ++c)
+        mean[c] = (mean[c] * first + more[c] * (wanted - first)) / wanted;
+    return wanted;
+}
+
 }  // namespace
 
 bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const DeepRayMarcher& marcher,
@@ -44,33 +81,30 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
         out.errorfmt("{}", maps.geterror());
         return false;
     }
-    const MapReader density(maps, "density"), lensSamples(maps, "lenssamples");
+    const MapReader density(maps, "density"), lensSamples(maps, "lenssamples"), lensVariance(maps, "lensvariance");
     // §3.4.1: image samples with density ρ (eq. 5), hierarchically stratified.
     const ImageSamples image = drawImageSamples(
-        [&](int x, int y) { return std::max(density(x, y), options.minDensity); }, roi, options.seed, nthreads);
-    // §3.4.2: n lens samples of eq. 6 per image sample, stratified on the disc, the film point fixed.
+        [&](int x, int y) { return std::max(density(x, y), options.minDensity); }, roi, nthreads);
     const size_t nch = marcher.channels().size();
-    std::vector<float> values(image.positions.size() * nch);
+    std::vector<Imath::V2d> positions(image.pixels.size());
+    std::vector<float> values(image.pixels.size() * nch);
     std::atomic<long long> rays{0};
     OIIO::parallel_for(int64_t(0), int64_t(roi.height()), [&](int64_t row) {
-        std::vector<double> sum(nch);
+        std::vector<double> mean(nch), more(nch);
         long long rowRays = 0;
         for (size_t i = image.rowStart[size_t(row)]; i < image.rowStart[size_t(row) + 1]; ++i) {
-            const Imath::V2d& film = image.positions[i];
-            const int n = std::max(1, int(lensSamples(int(std::floor(film.x)), int(std::floor(film.y)))));
-            const uint32_t pattern = hashPixel(int(i), 0, options.seed, 4);
-            std::fill(sum.begin(), sum.end(), 0.0);
-            for (int s = 0; s < n; ++s)
-                marcher.trace(film, concentricDisc(correlatedMultiJitter(s, n, pattern)), sum.data());
+            const Imath::V2i& p = image.pixels[i];
+            const PixelBudget budget{image.counts[i], int(lensSamples(p.x, p.y)), lensVariance(p.x, p.y)};
+            rowRays += estimatePixel(marcher, p, budget, frequency, options, mean.data(), more.data());
+            positions[i] = Imath::V2d(p.x + 0.5, p.y + 0.5);
             for (size_t c = 0; c < nch; ++c)
-                values[i * nch + c] = float(sum[c] / n);
-            rowRays += n;
+                values[i * nch + c] = float(mean[c]);
         }
         rays += rowRays;
     }, parallelItems(nthreads));
     // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted.
-    gaussianReconstruct(out, image.positions, values, options.neighbours, roi, nthreads);
-    stats.image_samples = (long long)image.positions.size();
+    gaussianReconstruct(out, positions, values, options.neighbours, roi, nthreads);
+    stats.image_samples = image.total();
     stats.lens_rays = rays;
     return true;
 }

@@ -12,6 +12,8 @@
 #include <iostream>
 
 #include "defocus_helpers.h"
+#include "detail/deep_ray_march.h"
+#include "focus/samples.h"
 #include "test_support.h"
 
 using focus::test::bandMeanSquare;
@@ -168,6 +170,78 @@ TEST(Refocus, AdaptiveReachesTheUniformErrorWithFewerLensRays)
     EXPECT_LT(a.lens_rays, u.lens_rays);
 }
 
+TEST(Refocus, APixelsRaysMeasureTheVarianceOverItsAreaAndTheLens)
+{
+    // A white half-plane (x < 32) blurred to a radius of 4 px over a black background in focus: the rays of
+    // pixel 31 split between them about evenly, variance ≈ f(1 − f) ≈ ¼; pixel 10's all meet white.
+    const focus::Lens lens = focus::test::smallFilmLens();
+    const float nearZ = float(focus::test::depthForCocRadius(lens, -4.0, 64));
+    const OIIO::ImageBuf deep = focus::test::makeDeep(64, 16, [&](int x, int) {
+        std::vector<focus::test::DeepValues> list;
+        if (x < 32)
+            list.push_back({1.0f, 1.0f, 1.0f, 1.0f, nearZ, nearZ});
+        list.push_back({0.0f, 0.0f, 0.0f, 1.0f, 2.0f, 2.0f});
+        return list;
+    });
+    OIIO::ImageBuf samples;
+    ASSERT_TRUE(focus::toDeepSamples(samples, deep, lens, {})) << samples.geterror();
+    const focus::detail::DeepRayMarcher marcher(samples, lens, 1e-3);
+    std::vector<double> mean(marcher.channels().size());
+    const double edge = marcher.tracePixel(31, 8, 256, 0, 4, mean.data());
+    EXPECT_GT(mean[0], 0.3);
+    EXPECT_LT(mean[0], 0.7);
+    EXPECT_NEAR(edge, mean[0] * (1.0 - mean[0]), 1e-9);  // a two-valued ray: its variance is f(1 − f)
+    const double inside = marcher.tracePixel(10, 8, 256, 0, 4, mean.data());
+    EXPECT_NEAR(mean[0], 1.0, 1e-9);
+    EXPECT_NEAR(inside, 0.0, 1e-12);
+}
+
+TEST(Refocus, RefiningByTheMeasuredVarianceSavesMoreRaysThanItCostsInError)
+{
+    // The estimator's σ² bounds the variance from above (several times over at the median): the rays the
+    // pilot measures let most pixels stop short of the predicted n. Error falls as n^−¾ or slower, so 2× fewer
+    // rays spent evenly would cost at least 1.68× the error.
+    const focus::Scene scene = loadSample("edges.json");
+    const OIIO::ImageBuf deep = deepRender(scene, 96, 64);
+    const focus::Lens lens = sceneLens(scene, 1.4, 3.0);
+    const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
+    focus::RefocusOptions predicted = adaptive(300.0);
+    predicted.refine = false;
+    focus::RefocusStats p, r;
+    const double predictedRmse = rmse(refocused(deep, lens, predicted, &p), reference);
+    const double refinedRmse = rmse(refocused(deep, lens, adaptive(300.0), &r), reference);
+    std::cout << "[ refocus ] edges 96x64 k=300: predicted n " << p.lens_rays << " lens rays, RMSE " << predictedRmse
+              << "; refined " << r.lens_rays << ", RMSE " << refinedRmse << "\n";
+    EXPECT_LT(2 * r.lens_rays, p.lens_rays);
+    EXPECT_LE(refinedRmse, 1.25 * predictedRmse);
+}
+
+TEST(Refocus, AHighlightThePilotRaysMissKeepsThePredictedRays)
+{
+    // One pixel of radiance 2000 blurred to a radius of 8 px over black in focus: a ray from the disc meets it
+    // once in ~200, so 16 pilot rays mostly see black; the prediction, which sees the highlight's energy, keeps
+    // a floor under n there.
+    const focus::Lens lens = focus::test::smallFilmLens();
+    const float nearZ = float(focus::test::depthForCocRadius(lens, -8.0, 48));
+    const OIIO::ImageBuf deep = focus::test::makeDeep(48, 48, [&](int x, int y) {
+        std::vector<focus::test::DeepValues> list;
+        if (x == 24 && y == 24)
+            list.push_back({2000.0f, 2000.0f, 2000.0f, 1.0f, nearZ, nearZ});
+        list.push_back({0.0f, 0.0f, 0.0f, 1.0f, 2.0f, 2.0f});
+        return list;
+    });
+    const OIIO::ImageBuf reference = refocused(deep, lens, uniform(4096));
+    focus::RefocusStats a;
+    const OIIO::ImageBuf image = refocused(deep, lens, adaptive(1000.0), &a);
+    const double adaptiveRmse = rmse(image, reference);
+    focus::RefocusOptions pilotOnly = adaptive(1000.0);
+    pilotOnly.frequency.maxLensSamples = pilotOnly.pilotRays;  // what 16 rays a pixel give
+    const double pilotRmse = rmse(refocused(deep, lens, pilotOnly), reference);
+    std::cout << "[ refocus ] highlight blurred to 8 px: adaptive k=1000 RMSE " << adaptiveRmse << " with "
+              << a.lens_rays << " lens rays; 16 rays a pixel " << pilotRmse << "\n";
+    EXPECT_LT(3.0 * adaptiveRmse, pilotRmse);
+}
+
 TEST(Refocus, TheResultDoesNotDependOnTheThreadCount)
 {
     const focus::Scene scene = loadSample("edges.json");
@@ -193,6 +267,10 @@ TEST(Refocus, BadOptionsAreRefused)
     options.neighbours = 0;
     EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), options));
     EXPECT_NE(out.geterror().find("neighbours"), std::string::npos);
+    options = adaptive(1000.0);
+    options.pilotRays = 0;
+    EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), options));
+    EXPECT_NE(out.geterror().find("pilot"), std::string::npos);
 }
 
 }  // namespace

@@ -58,6 +58,10 @@ struct FrequencyOptions {
 bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options,
                    OIIO::ROI roi = {}, int nthreads = 0);
 
+/// Eq. 6: n = ⌈k·(σ²)^(1/1.5)⌉ lens samples for a radiance variance σ² over the lens, k = options.quality,
+/// clamped to [1, N_l].
+int lensSampleCount(double variance, const FrequencyOptions& options);
+
 /// The measurement of §4.1 (Fig. 6): dst ← "bandwidth", per pixel the frequency (cycles per pixel) below which
 /// 98% of the AC power of the window_px² Hann-windowed spectrum of `render`'s R, G, B around it lies (radially).
 /// `renderAgain` is the same image rendered with other random numbers: their cross-spectrum is used, whose

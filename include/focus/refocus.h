@@ -22,13 +22,19 @@ struct RefocusOptions {
     /// false: every pixel integrates `spp` stratified film-and-lens samples. true: §3.4's adaptive sampling.
     bool adaptive = false;
     int spp = 64;
-    /// Adaptive: the estimator's settings; `frequency.quality` is k of eq. 6.
+    /// Adaptive: the estimator's settings; `frequency.quality` is k of eq. 6, `maxLensSamples` its N_l.
     FrequencyOptions frequency;
     /// Adaptive: the reconstruction's constant number of neighbours (§3.4.3).
     int neighbours = 8;
-    /// Adaptive: the least image-sample density, per square pixel, wherever ρ is lower. A Gaussian is no ideal
-    /// low-pass: sparser than one sample per 2 × 2 pixels, the ramps of blurred edges come back blocky.
-    double minDensity = 0.25;
+    /// Adaptive: the least image-sample density, per square pixel, wherever ρ is lower. Below 1, pixels without
+    /// a sample of their own take their neighbours' values: where ρ is predicted low but the pixel sees more
+    /// (sharp background through a defocused post, whose own low bandwidth the estimator reads), that is bias no
+    /// ray count takes away — one sample per pixel at least keeps every pixel an unbiased estimate.
+    double minDensity = 1.0;
+    /// Adaptive: the most rays a pixel traces before the variance they measure re-decides eq. 6's n (refine).
+    int pilotRays = 16;
+    /// Adaptive: true (default) refines n by the pilot rays' measured variance; false traces the predicted n.
+    bool refine = true;
     /// Half-thickness of a point sample relative to its depth; ≤ 0: 0.5·tan 75° / f_px (see refocus()).
     double depthTolerance = 0.0;
     uint32_t seed = 0;
@@ -48,10 +54,12 @@ struct RefocusOptions {
 /// what the deep image holds is all the ray sees.
 ///
 /// Uniform: each output pixel is the mean of `spp` rays from correlated multi-jittered film points in the pixel
-/// and lens points on the disc. Adaptive: the frequency maps of deepSrc (frequencyMaps) give ρ and n per pixel;
-/// image samples are placed with density max(ρ, minDensity) by a hierarchical (Bayer-ordered) threshold,
-/// each integrates n stratified lens points with its film point fixed, and each pixel is the Gaussian-weighted
-/// mean of its `neighbours` nearest samples (σ 0.3–0.7 of their spacing 1/√ρ, wider where sparser).
+/// and lens points on the disc. Adaptive: the frequency maps of deepSrc (frequencyMaps) give ρ, σ² and n per
+/// pixel; pixels draw max(ρ, minDensity) image samples by a hierarchical (Bayer-ordered) threshold; a pixel's m
+/// samples are its value's estimate, m·⌈n/m⌉ rays over its area and the lens (the box its reference value
+/// integrates), of which at most pilotRays are traced first and, with `refine`, the variance they measure
+/// (no less than σ²/16) sets n by eq. 6 once more; each pixel is then the Gaussian-weighted mean of its
+/// `neighbours` nearest estimates (σ 0.2–0.7 of their spacing: a pixel with its own keeps it).
 ///
 /// Output: the colour and alpha channels of deepSrc (all but Z and ZBack), premultiplied, float, covering `roi`
 /// (default: deepSrc's display window), its display window and metadata deepSrc's.

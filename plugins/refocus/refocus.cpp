@@ -14,12 +14,14 @@ namespace {
 const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"adaptive", "0 = uniform stratified lens sampling at every pixel (default), 1 = Soler et al. 2009 §3.4"},
     {"spp", "adaptive=0: lens rays per pixel (default 64)"},
-    {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) lens rays per image sample (default 1000)"},
+    {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) rays per pixel, shared by its image samples (default 1000)"},
     {"neighbours", "adaptive=1: samples each pixel's Gaussian reconstruction weighs (default 8)"},
-    {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25)"},
+    {"mindensity", "adaptive=1: the least image samples per square pixel (default 1: every pixel its own)"},
+    {"pilot", "adaptive=1: most rays a pixel traces before their measured variance re-decides n (default 16)"},
+    {"refine", "adaptive=1: 1 = n by the pilot's measured variance, the prediction/16 a floor (default); 0 = as predicted"},
     {"grid", "adaptive=1: the estimator's grid spacing, px (default 4)"},
     {"ns", "adaptive=1: most image samples per square pixel, N_s (default 4)"},
-    {"nl", "adaptive=1: most lens rays per image sample, N_l (default 2500)"},
+    {"nl", "adaptive=1: the most n of eq. 6, N_l (default 2500)"},
     {"tolerance", "a point sample's depth half-thickness relative to its depth (default ½·tan 75° / f_px)"},
     {"seed", "the sample patterns' seed (default 0)"},
     {"z", "depth channel of a flat input (default Z, else depth.Z)"},
@@ -27,18 +29,20 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
 
 bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std::string& why)
 {
-    int adaptive = 0, seed = 0;
+    int adaptive = 0, seed = 0, refine = 1;
     options.samples.depthChannel = m.get("z");
     options.frequency.samples = options.samples;
     const bool ok = m.getInt("adaptive", adaptive, &why) && m.getInt("spp", options.spp, &why)
                     && m.getNumber("quality", options.frequency.quality, &why)
                     && m.getInt("neighbours", options.neighbours, &why)
                     && m.getNumber("mindensity", options.minDensity, &why)
+                    && m.getInt("pilot", options.pilotRays, &why) && m.getInt("refine", refine, &why)
                     && m.getInt("grid", options.frequency.grid_px, &why)
                     && m.getNumber("ns", options.frequency.maxImageDensity, &why)
                     && m.getInt("nl", options.frequency.maxLensSamples, &why)
                     && m.getNumber("tolerance", options.depthTolerance, &why) && m.getInt("seed", seed, &why);
     options.adaptive = adaptive != 0;
+    options.refine = refine != 0;
     options.seed = uint32_t(seed);
     return ok;
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/sampling.h"
+
 namespace focus::detail {
 
 namespace {
@@ -134,6 +136,29 @@ void DeepRayMarcher::trace(const Imath::V2d& film, const Imath::V2d& onLens, dou
             }
         }
     }
+}
+
+double DeepRayMarcher::tracePixel(int x, int y, int rays, uint32_t seed, uint32_t stream, double* mean) const
+{
+    const uint32_t filmPattern = hashPixel(x, y, seed, stream), lensPattern = hashPixel(x, y, seed, stream + 1);
+    const size_t nch = channels_.size();
+    std::vector<double> ray(nch), squares(nch, 0.0);
+    std::fill(mean, mean + nch, 0.0);
+    for (int s = 0; s < rays; ++s) {
+        std::fill(ray.begin(), ray.end(), 0.0);
+        trace(Imath::V2d(x, y) + correlatedMultiJitter(s, rays, filmPattern),
+              concentricDisc(correlatedMultiJitter(s, rays, lensPattern)), ray.data());
+        for (size_t c = 0; c < nch; ++c)
+            mean[c] += ray[c], squares[c] += ray[c] * ray[c];
+    }
+    double variance = 0.0;
+    int colours = 0;
+    for (size_t c = 0; c < nch; ++c) {
+        mean[c] /= rays;
+        if (int(c) != alpha_)
+            variance += std::max(0.0, squares[c] / rays - mean[c] * mean[c]), ++colours;
+    }
+    return colours > 0 ? variance / colours : 0.0;
 }
 
 }  // namespace focus::detail

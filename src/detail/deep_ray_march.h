@@ -28,6 +28,12 @@ public:
     /// (linear in w = 1/z), so the pixels it crosses are a 2-D DDA along one segment.
     void trace(const Imath::V2d& film, const Imath::V2d& onLens, double* sum) const;
 
+    /// mean[i] ← what pixel (x, y) sees, the mean of `rays` rays from correlated multi-jittered film points over
+    /// its area and lens points on the disc (two patterns seeded by the pixel, `seed` and `stream`): an unbiased
+    /// estimate of the pixel's box-filtered value, what a thin-lens camera's pixel integrates. Returns the
+    /// variance of one ray's value about that mean, averaged over the channels but alpha.
+    double tracePixel(int x, int y, int rays, uint32_t seed, uint32_t stream, double* mean) const;
+
 private:
     struct Sample {
         float wNear, wFar;  ///< the inverse-depth range it occupies, tolerance included (wNear ≥ wFar)

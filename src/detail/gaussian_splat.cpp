@@ -14,10 +14,10 @@ namespace focus::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-/// σ over the local sample spacing s: 0.3 at the densest (s = ½ px, N_s = 4, where in-focus texture is at the
-/// pixel's scale and must not blend with the next pixel's), rising to 0.7 at s = 2 px and beyond (where the ramps
-/// of blurred edges must come back smooth rather than blocky).
-double spread(double spacing) { return std::clamp(0.3 + 0.4 * (spacing - 0.5) / 1.5, 0.3, 0.7); }
+/// σ over the local sample spacing s: 0.2 where every pixel holds a sample (s ≤ 1 px; a pixel then keeps its
+/// own value to 10⁻⁷ of a neighbour's, which must hold next to highlights thousands of times brighter), rising to
+/// 0.7 at s = 2 px and beyond (where the ramps of blurred edges must come back smooth rather than blocky).
+double spread(double spacing) { return std::clamp(0.2 + 0.5 * (spacing - 1.0), 0.2, 0.7); }
 
 /// The samples binned in square cells, for the nearest-neighbour search.
 class SampleGrid {

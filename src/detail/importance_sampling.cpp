@@ -2,10 +2,12 @@
 
 #include <OpenImageIO/parallel.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <utility>
 
 #include "detail/parallel.h"
-#include "detail/sampling.h"
 
 namespace focus::detail {
 
@@ -22,28 +24,30 @@ double bayerThreshold(int x, int y)
     return (index + 0.5) / double(1u << (2 * kLevels));
 }
 
-ImageSamples drawImageSamples(const std::function<double(int, int)>& density, const OIIO::ROI& roi, uint32_t seed,
-                              int nthreads)
+long long ImageSamples::total() const { return std::accumulate(counts.begin(), counts.end(), 0LL); }
+
+ImageSamples drawImageSamples(const std::function<double(int, int)>& density, const OIIO::ROI& roi, int nthreads)
 {
-    std::vector<std::vector<Imath::V2d>> rows(size_t(roi.height()));
+    std::vector<std::vector<std::pair<int, int>>> rows(size_t(roi.height()));  // (x, count) of sampled pixels
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y64) {
         const int y = int(y64);
-        std::vector<Imath::V2d>& row = rows[size_t(y - roi.ybegin)];
         for (int x = roi.xbegin; x < roi.xend; ++x) {
             const double rho = std::max(0.0, density(x, y));
             const double whole = std::floor(rho);
             const int count = int(whole) + (rho - whole > bayerThreshold(x, y) ? 1 : 0);
-            const uint32_t pattern = hashPixel(x, y, seed, 3);
-            for (int s = 0; s < count; ++s)
-                row.push_back(Imath::V2d(x, y) + correlatedMultiJitter(s, count, pattern));
+            if (count > 0)
+                rows[size_t(y - roi.ybegin)].emplace_back(x, count);
         }
     }, parallelItems(nthreads));
     ImageSamples samples;
-    for (const std::vector<Imath::V2d>& row : rows) {
-        samples.rowStart.push_back(samples.positions.size());
-        samples.positions.insert(samples.positions.end(), row.begin(), row.end());
+    for (size_t row = 0; row < rows.size(); ++row) {
+        samples.rowStart.push_back(samples.pixels.size());
+        for (const auto& [x, count] : rows[row]) {
+            samples.pixels.emplace_back(x, roi.ybegin + int(row));
+            samples.counts.push_back(count);
+        }
     }
-    samples.rowStart.push_back(samples.positions.size());
+    samples.rowStart.push_back(samples.pixels.size());
     return samples;
 }
 

@@ -12,18 +12,19 @@
 
 namespace focus::detail {
 
+/// The pixels that hold image samples, row by row: each sampled pixel once, with how many samples it drew.
 struct ImageSamples {
-    std::vector<Imath::V2d> positions;  ///< pixel units of the full image, row by row of pixels
-    std::vector<size_t> rowStart;       ///< per row of the roi, its first sample; one more at the end
+    std::vector<Imath::V2i> pixels;  ///< full-image pixel coordinates
+    std::vector<int> counts;         ///< samples drawn in each (≥ 1)
+    std::vector<size_t> rowStart;    ///< per row of the roi, its first entry; one more at the end
+    long long total() const;         ///< Σ counts
 };
 
 /// The threshold in [0, 1) of pixel (x, y) in the 64 × 64 Bayer matrix (4096 levels).
 double bayerThreshold(int x, int y);
 
-/// Pixel (x, y) of `roi` gets ⌊ρ⌋ samples, one more when frac(ρ) exceeds its Bayer threshold (ρ = density(x, y)
-/// per square pixel), placed in the pixel by a correlated multi-jittered pattern seeded by the pixel and `seed`.
-/// Deterministic for any nthreads.
-ImageSamples drawImageSamples(const std::function<double(int, int)>& density, const OIIO::ROI& roi, uint32_t seed,
-                              int nthreads);
+/// Pixel (x, y) of `roi` draws ⌊ρ⌋ samples, one more when frac(ρ) exceeds its Bayer threshold (ρ = density(x, y)
+/// per square pixel); pixels that draw none are left out. Deterministic for any nthreads.
+ImageSamples drawImageSamples(const std::function<double(int, int)>& density, const OIIO::ROI& roi, int nthreads);
 
 }  // namespace focus::detail
