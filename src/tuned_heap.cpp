@@ -1,6 +1,9 @@
 #include "focus/tuned_heap.h"
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +33,13 @@ void reexecWithTunedHeap(char* const* argv)
         setenv("GLIBC_TUNABLES", previous.c_str(), 1);
     else
         unsetenv("GLIBC_TUNABLES");
+}
+
+void releaseFreedHeap()
+{
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
 }
 
 }  // namespace focus

@@ -7,7 +7,8 @@
 //   glibc.malloc.mmap_threshold=32M  allocations below 32 MiB come from the heap, which reuses them;
 //   glibc.malloc.trim_threshold=256M the heap keeps up to 256 MiB of freed memory for reuse.
 // Allocations of 32 MiB and more (a frame's arrays) are still mapped and returned when freed: the peak is what
-// is what is live plus what the heap keeps: 0.15–0.6× the flat input's size more (bench --memory).
+// is live plus what the heap keeps, 0.15–0.6× the flat input's size more (bench --memory), unless a pass that
+// has freed much hands it back (releaseFreedHeap) before the next allocates.
 #pragma once
 
 namespace focus {
@@ -16,5 +17,9 @@ namespace focus {
 /// GLIBC_TUNABLES does not set already added to it, unless FOCUS_TUNED_HEAP=0. Returns only when it did not run
 /// it again, with the environment as it found it. Call it first thing in main, before any thread starts.
 void reexecWithTunedHeap(char* const* argv);
+
+/// Hands the memory the heap keeps from earlier frees back to the kernel (glibc's malloc_trim; nothing
+/// elsewhere): between passes, so that what one pass freed does not stay resident under the next one's peak.
+void releaseFreedHeap();
 
 }  // namespace focus

@@ -13,6 +13,7 @@
 #include "detail/layer_composite.h"
 #include "detail/sample_bands.h"
 #include "focus/samples.h"
+#include "focus/tuned_heap.h"
 
 namespace focus::detail {
 
@@ -139,6 +140,7 @@ public:
         if (options_.inFill)
             inFill(field_, nthreads_);
         field_.releaseRecords();
+        releaseFreedHeap();  // the in-fill's grids and the records, before the banks and spectra allocate
         stats_.inFillSeconds = timer_.lap();
         return true;
     }
