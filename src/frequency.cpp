@@ -42,7 +42,8 @@ void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid,
 
 int lensSampleCount(double variance, const FrequencyOptions& options)
 {
-    const double n = std::ceil(options.quality * std::pow(std::max(0.0, variance), 1.0 / 1.5));
+    // Less a hair before rounding up: k·(σ²)^(1/1.5) that is a whole number in exact arithmetic stays one.
+    const double n = std::ceil(options.quality * std::pow(std::max(0.0, variance), 1.0 / 1.5) - 1e-9);
     return int(std::clamp(n, 1.0, double(std::max(1, options.maxLensSamples))));
 }
 

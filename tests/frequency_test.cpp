@@ -287,6 +287,18 @@ float mapAt(const OIIO::ImageBuf& maps, const char* channel, int x, int y)
     return maps.getchannel(x, y, 0, maps.spec().channelindex(channel));
 }
 
+TEST(FrequencyMaps, LensSampleCountIsEquationSixClampedToOneAndNl)
+{
+    focus::FrequencyOptions options;  // k = 1000, N_l = 2500
+    EXPECT_EQ(focus::lensSampleCount(0.0, options), 1);
+    EXPECT_EQ(focus::lensSampleCount(-1.0, options), 1);
+    EXPECT_EQ(focus::lensSampleCount(1e-3, options), 10);  // 1000 · (10⁻³)^(2/3)
+    EXPECT_EQ(focus::lensSampleCount(1.0, options), 1000);
+    EXPECT_EQ(focus::lensSampleCount(1e3, options), 2500);
+    options.quality = 10.0;
+    EXPECT_EQ(focus::lensSampleCount(0.125, options), 3);  // ⌈10 · 0.25⌉
+}
+
 TEST(FrequencyMaps, AConstantImageNeedsOneSampleEverywhere)
 {
     const OIIO::ImageBuf flat = texturedPlane(3.0, [](int, int) { return 0.4f; });
@@ -457,13 +469,9 @@ Agreement compare(const OIIO::ImageBuf& predicted, int predictedChannel, const O
 /// The lens samples eq. 6 asks for (default k and N_l) for the variances in channel 0 of `variance`.
 OIIO::ImageBuf lensSamplesFor(const OIIO::ImageBuf& variance)
 {
-    const focus::FrequencyOptions defaults;
     OIIO::ImageBuf counts(variance.spec());
-    for (OIIO::ImageBuf::Iterator<float> it(counts); !it.done(); ++it) {
-        const double v = std::max(0.0f, variance.getchannel(it.x(), it.y(), 0, 0));
-        const double n = std::ceil(defaults.quality * std::pow(v, 1 / 1.5));  // eq. 6
-        it[0] = float(std::clamp(n, 1.0, double(defaults.maxLensSamples)));
-    }
+    for (OIIO::ImageBuf::Iterator<float> it(counts); !it.done(); ++it)
+        it[0] = float(focus::lensSampleCount(variance.getchannel(it.x(), it.y(), 0, 0), {}));
     return counts;
 }
 
