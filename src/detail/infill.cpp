@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <memory>
 
 #include "detail/parallel.h"
 
@@ -26,9 +27,11 @@ constexpr int kWidestMean_px = 4;
 struct SlabGrid {
     OIIO::ROI window;
     int channels = 0;
-    std::vector<float> values, radius;
-    std::vector<int> knownAt;
-    std::vector<uint8_t> content, receives;
+    // Left uninitialised when allocated: each slab's rows set their own (prepareGrid), so that the first touch
+    // of the pages, their faults, is shared by the threads.
+    std::unique_ptr<float[]> values, radius;
+    std::unique_ptr<int[]> knownAt;
+    std::unique_ptr<uint8_t[]> content, receives;
 
     size_t index(int x, int y) const
     {
@@ -54,21 +57,30 @@ OIIO::ROI slabWindow(const FragmentField& field, const FragmentRows& slab, int m
     return OIIO::roi_intersection(box, field.window);
 }
 
-/// The grid over `window`: the slab's fragments summed per pixel, what is known where.
+/// The grid's arrays sized for every slab's window at once, `pixels` the largest: grown slab after slab, they
+/// were allocated and faulted in afresh for each, one thread zeroing them while the others waited.
+void sizeGrid(SlabGrid& grid, size_t pixels, int channels)
+{
+    grid.channels = channels;
+    grid.values.reset(new float[pixels * size_t(channels)]);
+    grid.radius.reset(new float[pixels]);
+    grid.content.reset(new uint8_t[pixels]);
+    grid.knownAt.reset(new int[pixels]);
+    grid.receives.reset(new uint8_t[pixels]);
+}
+
+/// The grid over `window` (sized for it: sizeGrid): the slab's fragments summed per pixel, what is known where.
 void prepareGrid(const FragmentField& field, int slabNumber, const FragmentRows& slab, const OIIO::ROI& window,
                  SlabGrid& grid, int nthreads)
 {
     grid.window = window;
-    grid.channels = field.channels.count();
-    const size_t n = window.npixels();
-    grid.values.assign(n * size_t(grid.channels), 0.0f);
-    grid.radius.assign(n, 0.0f);
-    grid.content.assign(n, 0);
-    grid.knownAt.resize(n);
-    grid.receives.resize(n);
     OIIO::parallel_for(int64_t(window.ybegin), int64_t(window.yend), [&](int64_t y64) {  // rows apart: no races
         const int y = int(y64);
         std::vector<float> weight(size_t(window.width()), 0.0f);  // a row's fragments lie in its own row
+        const size_t first = grid.index(window.xbegin, y), width = size_t(window.width());
+        std::fill_n(&grid.values[first * size_t(grid.channels)], width * size_t(grid.channels), 0.0f);
+        std::fill_n(&grid.radius[first], width, 0.0f);
+        std::fill_n(&grid.content[first], width, uint8_t(0));
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
             grid.receives[p] = field.unknown(slabNumber, x, y);
@@ -232,12 +244,20 @@ long long collectFills(const FragmentField& field, const SlabGrid& grid, SlabFra
     return (long long)total;
 }
 
-/// In-fills one slab; returns the number of fills.
-long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, SlabGrid& grid, int nthreads)
+/// How far a slab's in-fill means reach, input pixels: its own CoC radius, 1 to kWidestMean_px output pixels.
+int meanReach(const FragmentField& field, const SlabFragments& slab)
 {
     const int s = field.supersample;
-    const int reach = std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
-    prepareGrid(field, slab.slab, slab.own, slabWindow(field, slab.own, steps + reach), grid, nthreads);
+    return std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
+}
+
+/// In-fills one slab over `window` (its fragments' pixels grown by its steps and reach); returns the number of
+/// fills.
+long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, const OIIO::ROI& window,
+                     SlabGrid& grid, int nthreads)
+{
+    const int reach = meanReach(field, slab);
+    prepareGrid(field, slab.slab, slab.own, window, grid, nthreads);
     std::vector<size_t> ring = firstRing(grid, nthreads);
     for (int step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
@@ -262,11 +282,19 @@ void inFill(FragmentField& field, int nthreads)
     }
     // Slab after slab, the threads sharing each one's rows and rings: one slab (a background) often holds most
     // of the frame, so sharing the slabs themselves would leave the other threads idle.
+    std::vector<OIIO::ROI> windows(field.slabs.size());
+    size_t largest = 0;
+    for (size_t i = 0; i < field.slabs.size(); ++i)
+        if (field.slabs[i].size() > 0) {
+            windows[i] = slabWindow(field, field.slabs[i].own, steps[i] + meanReach(field, field.slabs[i]));
+            largest = std::max(largest, size_t(windows[i].npixels()));
+        }
     SlabGrid grid;
+    sizeGrid(grid, largest, field.channels.count());
     field.fills = 0;
     for (size_t i = 0; i < field.slabs.size(); ++i)
         if (field.slabs[i].size() > 0)
-            field.fills += inFillSlab(field, field.slabs[i], steps[i], grid, nthreads);
+            field.fills += inFillSlab(field, field.slabs[i], steps[i], windows[i], grid, nthreads);
 }
 
 }  // namespace focus::detail
