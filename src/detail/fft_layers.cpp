@@ -385,7 +385,7 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
     for (size_t s = 0; s < slabs.size(); ++s) {
         const SlabPlan plan = planSlab(job, index, grid, slabs[s]);
         kernels += int(plan.spectra.size());
-        OIIO::parallel_for(int64_t(0), int64_t(grid.count()), [&](int64_t i) {
+        forEachBalanced(int64_t(grid.count()), job.nthreads, [&](int64_t i) {
             const OIIO::ROI tile = grid.tile(int(i));
             if (!inRegion(i) || !reaches(plan.bounds, plan.reach, tile))
                 return;
@@ -393,7 +393,7 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
             Band layer(partIn(tile, job.region), layout.planes, scratch.layer);
             spreadTile(job, layout, plan, index, slabs[s], tile, layer, scratch);
             overLayer(job.field->channels, plane, layer, running);
-        }, parallelItems(job.nthreads));
+        });
         if (job.progress)
             job.progress(float(s + 1) / float(slabs.size()));
     }

@@ -53,7 +53,7 @@ bool SampleBands::forEach(const Visit& visit, int nthreads, std::string& error, 
     const size_t bands = size_t(std::max(0, (window_.height() + kSampleBandRows - 1) / kSampleBandRows));
     std::vector<BandStats> bandStats(bands);
     std::vector<std::string> errors(bands);
-    OIIO::parallel_for(int64_t(0), int64_t(bands), [&](int64_t b) {
+    forEachBalanced(int64_t(bands), nthreads, [&](int64_t b) {
         const int y0 = window_.ybegin + int(b) * kSampleBandRows, y1 = std::min(window_.yend, y0 + kSampleBandRows);
         const int h0 = std::max(window_.ybegin, y0 - halo()), h1 = std::min(window_.yend, y1 + halo());
         BandStats& own = bandStats[size_t(b)];
@@ -74,7 +74,7 @@ bool SampleBands::forEach(const Visit& visit, int nthreads, std::string& error, 
             own.splitEdges = splitMixedEdges(samples, *coc_, *slabs_, samples.spec().alpha_channel, 1, own_rows);
         }
         visit(samples, y0, y1);
-    }, parallelItems(nthreads));
+    });
     const auto failed = std::find_if(errors.begin(), errors.end(), [](const std::string& e) { return !e.empty(); });
     if (failed != errors.end()) {
         error = *failed;  // the first band's, whichever thread failed first
