@@ -89,7 +89,8 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
     std::vector<Imath::V2d> positions(image.pixels.size());
     std::vector<float> values(image.pixels.size() * nch);
     std::atomic<long long> rays{0};
-    OIIO::parallel_for(int64_t(0), int64_t(roi.height()), [&](int64_t row) {
+    // Rows apart (a pixel's rays range over a thousandfold), taken one at a time.
+    forEachBalanced(int64_t(roi.height()), nthreads, [&](int64_t row) {
         std::vector<double> mean(nch), more(nch);
         long long rowRays = 0;
         for (size_t i = image.rowStart[size_t(row)]; i < image.rowStart[size_t(row) + 1]; ++i) {
@@ -101,7 +102,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
                 values[i * nch + c] = float(mean[c]);
         }
         rays += rowRays;
-    }, parallelItems(nthreads));
+    });
     // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted.
     gaussianReconstruct(out, positions, values, options.neighbours, roi, nthreads);
     stats.image_samples = image.total();
