@@ -14,10 +14,10 @@ namespace focus::detail {
 
 namespace {
 
-/// The share of the predicted σ² that stays a floor under the measured one. The prediction bounds the variance
-/// from above and runs 5–9× over it at the median (§4.1's validation, README), so a sixteenth of it is rarely
-/// more than the truth; but a pilot of a few rays can miss a small bright source over the lens entirely (a
-/// highlight a thousandth of the disc), which the spectrum's energy does not miss.
+/// The share of the predicted σ² that stays a floor under the measured one. The prediction is meant to bound the
+/// variance from above and runs 5–9× over it at the median on two of the three validation scenes (§4.1, README),
+/// so a sixteenth of it is rarely more than the truth; but a pilot of a few rays can miss a small bright source
+/// over the lens entirely (a highlight a thousandth of the disc), which the spectrum's energy does not miss.
 constexpr double kPredictionFloor = 1.0 / 16.0;
 
 /// Channel `name` of the frequency maps at pixel (x, y), clamped to the maps' data window.
