@@ -213,17 +213,17 @@ SlabPlan planSlab(const LayerJob& job, const KernelIndex& index, const TileGrid&
     return plan;
 }
 
-/// A fragment's share of one convolution: its values · weight at output pixel (x, y).
+/// A fragment's share of one convolution: its values · weight at pixel (x, y) of the padded tile. 16 bytes: each
+/// thread holds a padded tile's worth (150 k of them at the bench frame's 128 px blur).
 struct Contribution {
     const float* values;
-    int32_t kernel;
     float weight;
-    int32_t x, y;
+    uint16_t x, y;
 };
 
 /// What one thread reuses from tile to tile.
 struct TileScratch {
-    std::vector<Contribution> contributions, sorted;
+    std::vector<std::vector<Contribution>> contributions;  ///< per kernel, in scan order
     std::vector<Cf> image, sums, fft;
     std::vector<float> layer, scales;
     std::vector<uint8_t> rowNonzero;
@@ -243,21 +243,6 @@ struct ChannelPairs {
     }
 };
 
-/// Contributions ordered by kernel, each kernel's in scan order (a stable counting sort).
-void sortByKernel(std::vector<Contribution>& in, std::vector<Contribution>& out, std::vector<size_t>& start,
-                  size_t kernels)
-{
-    start.assign(kernels + 1, 0);
-    for (const Contribution& c : in)
-        ++start[size_t(c.kernel) + 1];
-    for (size_t k = 0; k < kernels; ++k)
-        start[k + 1] += start[k];
-    std::vector<size_t> next(start.begin(), start.end() - 1);
-    out.resize(in.size());
-    for (const Contribution& c : in)
-        out[next[size_t(c.kernel)]++] = c;
-}
-
 /// The layer's tile += each kernel's contributions convolved with it: per channel pair, the contributions
 /// deposited at their pixels of the padded tile, transformed, multiplied by the kernel's spectrum and summed
 /// over kernels (conjugated, so that one more forward transform inverts the sum).
@@ -269,30 +254,24 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
     const size_t area = size_t(n) * size_t(n);
     const int ox = tile.xbegin - plan.radius, oy = tile.ybegin - plan.radius;  // the whole tile's, for any region
     const ChannelPairs pairs(*job.groups);
-    std::vector<size_t> start;
-    sortByKernel(t.contributions, t.sorted, start, plan.spectra.size());
     t.sums.assign(area * size_t(pairs.count), Cf{});
     t.image.resize(area);
     t.fft.resize(8 * size_t(n));
     std::vector<uint8_t> used(size_t(pairs.count), 0);
     for (size_t k = 0; k < plan.spectra.size(); ++k) {
-        if (start[k] == start[k + 1])
+        if (t.contributions[k].empty())
             continue;
         const size_t g = index.group(plan.keyOfKernel[k]);
         const std::vector<int>& channels = (*job.groups)[g].channels;
         for (size_t p = 0; 2 * p < channels.size(); ++p) {
             std::fill(t.image.begin(), t.image.end(), Cf{});
             t.rowNonzero.assign(size_t(n), 0);
-            for (size_t i = start[k]; i < start[k + 1]; ++i) {
-                const Contribution& c = t.sorted[i];
-                const int px = c.x - ox, py = c.y - oy;
-                if (px < 0 || px >= n || py < 0 || py >= n)
-                    continue;  // beyond the padding: its table does not reach the tile
+            for (const Contribution& c : t.contributions[k]) {
                 const float* v = c.values;
-                Cf& at = t.image[size_t(py) * size_t(n) + size_t(px)];
+                Cf& at = t.image[size_t(c.y) * size_t(n) + size_t(c.x)];
                 at.re += c.weight * v[channels[2 * p]];
                 at.im += 2 * p + 1 < channels.size() ? c.weight * v[channels[2 * p + 1]] : 0.0f;
-                t.rowNonzero[size_t(py)] = 1;
+                t.rowNonzero[c.y] = 1;
             }
             fft.forward2d(t.image.data(), t.fft.data(), t.rowNonzero.data());  // a slab's edge leaves rows empty
             const size_t pair = size_t(pairs.first[g]) + p;
@@ -332,7 +311,12 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
 {
     const FragmentField& f = *job.field;
     const int s = f.supersample, C = f.channels.count();
-    t.contributions.clear();
+    t.contributions.resize(plan.spectra.size());
+    for (std::vector<Contribution>& kernel : t.contributions)
+        kernel.clear();
+    bool convolves = false;
+    const int n = plan.fft ? plan.fft->size() : 0;
+    const int ox = tile.xbegin - plan.radius, oy = tile.ybegin - plan.radius;  // the padded tile's origin
     t.scales.resize(layout.widestGroup + 1);
     for (const FragmentRows* part : slab.parts())
         forEachFragmentNear(f, *part, layer, plan.reach, [&](uint32_t i, int ix, int iy) {
@@ -343,11 +327,14 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
                 if (kernel < 0)
                     spreadLevel(*job.groups, layout, g, level, weight, ix, iy, s, inFront, values, t.scales.data(),
                                 layer);
-                else
-                    t.contributions.push_back({values, kernel, weight, floorDiv(ix, s), floorDiv(iy, s)});
+                else if (const int x = floorDiv(ix, s) - ox, y = floorDiv(iy, s) - oy;
+                         x >= 0 && x < n && y >= 0 && y < n) {  // beyond the padding its table misses the tile
+                    t.contributions[size_t(kernel)].push_back({values, weight, uint16_t(x), uint16_t(y)});
+                    convolves = true;
+                }
             });
         });
-    if (!t.contributions.empty())
+    if (convolves)
         convolveTile(job, layout, plan, index, tile, layer, t);
 }
 
@@ -394,6 +381,7 @@ int compositeLayersFft(const LayerJob& job, int mergedLevels)
             spreadTile(job, layout, plan, index, slabs[s], tile, layer, scratch);
             overLayer(job.field->channels, plane, layer, running);
         });
+        job.field->slabs[s].release();
         if (job.progress)
             job.progress(float(s + 1) / float(slabs.size()));
     }

@@ -51,6 +51,8 @@ struct SlabFragments {
     double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
 
     size_t size() const { return own.size() + fills.size(); }
+    /// Frees both parts' storage.
+    void release() { own = {}, fills = {}; }
     /// The samples' fragments, then the fills.
     std::array<const FragmentRows*, 2> parts() const { return {&own, &fills}; }
     std::array<FragmentRows*, 2> parts() { return {&own, &fills}; }

@@ -8,36 +8,46 @@
 #include <memory>
 
 #include "detail/parallel.h"
+#include "focus/tuned_heap.h"
 
 namespace focus::detail {
 
 namespace {
 
-constexpr int kUnknown = INT_MAX;
+/// When a grid pixel became known (0: from the samples; step n: by the n-th ring), 16 bits: the grid is the
+/// in-fill's peak (a background slab's spans the padded frame), and the steps stay far below this.
+using Step = uint16_t;
+constexpr Step kUnknown = UINT16_MAX;
 /// An unknown pixel already in the next ring.
-constexpr int kQueued = INT_MAX - 1;
+constexpr Step kQueued = UINT16_MAX - 1;
+constexpr int kLastStep = UINT16_MAX - 2;
+
+/// A grid pixel's flags, one byte: it holds fragments or an estimate; an estimate there becomes a fragment.
+constexpr uint8_t kContent = 1, kReceives = 2;
 
 /// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
 /// cost grows with its square.
 constexpr int kWidestMean_px = 4;
 
 /// One slab over the field's window: per pixel the sum of its fragments' values and their alpha-weighted radius
-/// (what it passes on to the rings), when it became known (0: from the samples; step n: by the n-th ring;
-/// kUnknown: not yet), and whether an estimate there becomes a fragment (the slab was unknown there).
+/// (what it passes on to the rings), when it became known (kUnknown: not yet), and its flags.
 struct SlabGrid {
     OIIO::ROI window;
     int channels = 0;
     // Left uninitialised when allocated: each slab's rows set their own (prepareGrid), so that the first touch
     // of the pages, their faults, is shared by the threads.
     std::unique_ptr<float[]> values, radius;
-    std::unique_ptr<int[]> knownAt;
-    std::unique_ptr<uint8_t[]> content, receives;
+    std::unique_ptr<Step[]> knownAt;
+    std::unique_ptr<uint8_t[]> flags;
 
     size_t index(int x, int y) const
     {
         return size_t(y - window.ybegin) * size_t(window.width()) + size_t(x - window.xbegin);
     }
     float* valuesAt(size_t p) { return &values[p * size_t(channels)]; }
+    bool content(size_t p) const { return flags[p] & kContent; }
+    bool receives(size_t p) const { return flags[p] & kReceives; }
+    void setContent(size_t p, bool on) { flags[p] = uint8_t(on ? flags[p] | kContent : flags[p] & ~kContent); }
 };
 
 /// The pixels the slab's fragments occupy, grown by `margin` (no farther than the field's window).
@@ -64,9 +74,8 @@ void sizeGrid(SlabGrid& grid, size_t pixels, int channels)
     grid.channels = channels;
     grid.values.reset(new float[pixels * size_t(channels)]);
     grid.radius.reset(new float[pixels]);
-    grid.content.reset(new uint8_t[pixels]);
-    grid.knownAt.reset(new int[pixels]);
-    grid.receives.reset(new uint8_t[pixels]);
+    grid.knownAt.reset(new Step[pixels]);
+    grid.flags.reset(new uint8_t[pixels]);
 }
 
 /// The grid over `window` (sized for it: sizeGrid): the slab's fragments summed per pixel, what is known where.
@@ -80,11 +89,11 @@ void prepareGrid(const FragmentField& field, int slabNumber, const FragmentRows&
         const size_t first = grid.index(window.xbegin, y), width = size_t(window.width());
         std::fill_n(&grid.values[first * size_t(grid.channels)], width * size_t(grid.channels), 0.0f);
         std::fill_n(&grid.radius[first], width, 0.0f);
-        std::fill_n(&grid.content[first], width, uint8_t(0));
         for (int x = window.xbegin; x < window.xend; ++x) {
             const size_t p = grid.index(x, y);
-            grid.receives[p] = field.unknown(slabNumber, x, y);
-            grid.knownAt[p] = grid.receives[p] || !field.mostlySeen(slabNumber, x, y) ? kUnknown : 0;
+            const bool receives = field.unknown(slabNumber, x, y);
+            grid.flags[p] = receives ? kReceives : 0;
+            grid.knownAt[p] = receives || !field.mostlySeen(slabNumber, x, y) ? kUnknown : 0;
         }
         const size_t row = size_t(y - field.window.ybegin);
         for (uint32_t f = slab.rowStart[row]; f < slab.rowStart[row + 1]; ++f) {
@@ -96,10 +105,10 @@ void prepareGrid(const FragmentField& field, int slabNumber, const FragmentRows&
             const float w = std::max(v[field.channels.alpha], 1e-6f);
             grid.radius[p] += w * slab.radius_px[f];
             weight[size_t(slab.x[f] - window.xbegin)] += w;
-            grid.content[p] = 1;
+            grid.setContent(p, true);
         }
         for (int x = window.xbegin; x < window.xend; ++x)
-            if (const size_t p = grid.index(x, y); grid.content[p])
+            if (const size_t p = grid.index(x, y); grid.content(p))
                 grid.radius[p] /= weight[size_t(x - window.xbegin)];
     }, parallelItems(nthreads));
 }
@@ -126,7 +135,7 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
             bool touches = false;
             forNeighbours(grid.window, x, y, [&](int qx, int qy) {
                 const size_t q = grid.index(qx, qy);
-                touches |= grid.knownAt[q] == 0 && grid.content[q];
+                touches |= grid.knownAt[q] == 0 && grid.content(q);
             });
             if (touches)
                 rows[size_t(y - grid.window.ybegin)].push_back(grid.index(x, y));
@@ -141,7 +150,7 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
 /// Ring `step`: every pixel takes the mean of the pixels within `reach` known before this step (the slab's own
 /// blur averages the estimate over its circle of confusion anyway, and a wider mean does not copy one row of a
 /// fine texture into the hole), then is known.
-void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int reach, int nthreads)
+void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int reach, int nthreads)
 {
     const int C = grid.channels, W = grid.window.width();
     std::vector<float> values(ring.size() * size_t(C), 0.0f), radius(ring.size(), 0.0f);
@@ -160,7 +169,7 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int rea
                 ++known;
                 for (int c = 0; c < C; ++c)
                     values[i * size_t(C) + size_t(c)] += grid.valuesAt(q)[c];
-                if (grid.content[q]) {
+                if (grid.content(q)) {
                     radius[i] += grid.radius[q];
                     ++withContent;
                 }
@@ -175,7 +184,7 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, int step, int rea
     for (size_t i = 0; i < ring.size(); ++i) {
         std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
         grid.radius[ring[i]] = radius[i];
-        grid.content[ring[i]] = content[i];
+        grid.setContent(ring[i], content[i]);
         grid.knownAt[ring[i]] = step;
     }
 }
@@ -186,7 +195,7 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring)
     std::vector<size_t> next;
     const int W = grid.window.width();
     for (size_t p : ring) {
-        if (!grid.content[p])
+        if (!grid.content(p))
             continue;
         const int x = grid.window.xbegin + int(p % size_t(W)), y = grid.window.ybegin + int(p / size_t(W));
         forNeighbours(grid.window, x, y, [&](int qx, int qy) {
@@ -204,7 +213,7 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring)
 /// Whether the grid's pixel p becomes a filled fragment.
 bool isFill(const SlabGrid& grid, size_t p)
 {
-    return grid.receives[p] && grid.knownAt[p] != kUnknown && grid.content[p];
+    return grid.receives(p) && grid.knownAt[p] != kUnknown && grid.content(p);
 }
 
 /// slab.fills ← the grid's filled pixels, row by row in increasing x: the rows' sizes counted first, so that
@@ -252,14 +261,19 @@ int meanReach(const FragmentField& field, const SlabFragments& slab)
 }
 
 /// In-fills one slab over `window` (its fragments' pixels grown by its steps and reach); returns the number of
-/// fills.
-long long inFillSlab(const FragmentField& field, SlabFragments& slab, int steps, const OIIO::ROI& window,
+/// fills. The last slab's grid done asking them, the field's per-pixel records are released and handed back:
+/// the background slab is the last, and its grid and its fills are the in-fill's peak.
+long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const OIIO::ROI& window, bool last,
                      SlabGrid& grid, int nthreads)
 {
     const int reach = meanReach(field, slab);
     prepareGrid(field, slab.slab, slab.own, window, grid, nthreads);
+    if (last) {
+        field.releaseRecords();
+        releaseFreedHeap();
+    }
     std::vector<size_t> ring = firstRing(grid, nthreads);
-    for (int step = 1; step <= steps && !ring.empty(); ++step) {
+    for (Step step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
         ring = nextRing(grid, ring);
     }
@@ -277,24 +291,26 @@ void inFill(FragmentField& field, int nthreads)
     std::vector<int> steps(field.slabs.size());
     double widestInFront = 0.0;
     for (size_t i = 0; i < field.slabs.size(); ++i) {
-        steps[i] = int(std::ceil((widestInFront + field.slabs[i].maxAbsRadius_px) * field.supersample)) + 1;
+        steps[i] = std::min(int(std::ceil((widestInFront + field.slabs[i].maxAbsRadius_px) * field.supersample)) + 1,
+                            kLastStep);
         widestInFront = std::max(widestInFront, field.slabs[i].maxAbsRadius_px);
     }
     // Slab after slab, the threads sharing each one's rows and rings: one slab (a background) often holds most
     // of the frame, so sharing the slabs themselves would leave the other threads idle.
     std::vector<OIIO::ROI> windows(field.slabs.size());
-    size_t largest = 0;
+    size_t largest = 0, last = 0;
     for (size_t i = 0; i < field.slabs.size(); ++i)
         if (field.slabs[i].size() > 0) {
             windows[i] = slabWindow(field, field.slabs[i].own, steps[i] + meanReach(field, field.slabs[i]));
             largest = std::max(largest, size_t(windows[i].npixels()));
+            last = i;
         }
     SlabGrid grid;
     sizeGrid(grid, largest, field.channels.count());
     field.fills = 0;
     for (size_t i = 0; i < field.slabs.size(); ++i)
         if (field.slabs[i].size() > 0)
-            field.fills += inFillSlab(field, field.slabs[i], steps[i], windows[i], grid, nthreads);
+            field.fills += inFillSlab(field, field.slabs[i], steps[i], windows[i], i == last, grid, nthreads);
 }
 
 }  // namespace focus::detail

@@ -17,7 +17,8 @@ namespace focus::detail {
 /// least its 8-neighbours, at most 4 output pixels away; the known-empty ones count as zero), for as many rings as
 /// its spread can reveal: the widest circle in front of the slab plus the slab's own, in input pixels. Unknown
 /// pixels receive the estimate as a fragment; the thinly seen ones keep their own fragments and only pass the
-/// estimate on. Deterministic for any nthreads.
+/// estimate on. Deterministic for any nthreads. Releases the field's per-pixel records once the last slab has read
+/// them.
 void inFill(FragmentField& field, int nthreads);
 
 }  // namespace focus::detail

@@ -17,7 +17,7 @@ namespace focus::detail {
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads);
 
 struct LayerJob {
-    const FragmentField* field = nullptr;
+    FragmentField* field = nullptr;  ///< compositeLayersFft frees each slab's fragments once spread
     const std::vector<ChannelGroup>* groups = nullptr;  ///< together they hold every fragment channel once
     OIIO::ROI region;  ///< output pixels, absolute output coordinates
     OIIO::ROI window;  ///< the whole output (region lies within it): what tiles are anchored to

@@ -80,8 +80,6 @@ void recordLayeredStats(const FragmentField& field, const Banks& banks, const Ba
     stats.maxCocDiameter_px = 2.0 * radii.max_px;
     stats.fragments = field.fragments;
     stats.filledFragments = field.fills;
-    stats.slabs = int(std::count_if(field.slabs.begin(), field.slabs.end(),
-                                    [](const SlabFragments& s) { return s.size() > 0; }));
     recordBankStats(banks, stats);
 }
 
@@ -139,6 +137,8 @@ public:
         stats_.fragmentSeconds = timer_.lap();
         if (options_.inFill)
             inFill(field_, nthreads_);
+        stats_.slabs = int(std::count_if(field_.slabs.begin(), field_.slabs.end(),
+                                         [](const SlabFragments& s) { return s.size() > 0; }));  // the fft spends them
         field_.releaseRecords();
         releaseFreedHeap();  // the in-fill's grids and the records, before the banks and spectra allocate
         stats_.inFillSeconds = timer_.lap();
@@ -154,6 +154,7 @@ public:
             return false;
         timer_.lap();
         assignFragmentLevels(field_, banks_.groups, nthreads_);
+        releaseFreedHeap();  // the fragments' radii, before the output and the spread's scratch
         LayerJob job;
         job.field = &field_;
         job.groups = &banks_.groups;
