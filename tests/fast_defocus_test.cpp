@@ -148,6 +148,31 @@ TEST(FftFloat, MatchesTheDefinitionAtMixedRadixSizes)
     EXPECT_EQ(focus::detail::fftSize(257), 270);
 }
 
+TEST(FftFloat, TwoDimensionalTransformsMatchTheDefinition)
+{
+    // Sizes that leave rows and columns over after the batches of four, and one that does not.
+    for (int n : {15, 18, 20}) {
+        const focus::detail::FftPlan plan(n);
+        std::vector<focus::detail::Cf> data(size_t(n) * n), scratch(8 * size_t(n));
+        for (size_t j = 0; j < data.size(); ++j)
+            data[j] = {float(std::sin(0.9 * double(j))), float(std::cos(0.013 * double(j * j)))};
+        const std::vector<focus::detail::Cf> input = data;
+        plan.forward2d(data.data(), scratch.data());
+        for (int ky = 0; ky < n; ++ky)
+            for (int kx = 0; kx < n; ++kx) {
+                std::complex<double> sum;
+                for (int y = 0; y < n; ++y)
+                    for (int x = 0; x < n; ++x) {
+                        const focus::detail::Cf v = input[size_t(y) * n + size_t(x)];
+                        sum += std::complex<double>(v.re, v.im) * std::polar(1.0, -2.0 * M_PI * (x * kx + y * ky) / n);
+                    }
+                const focus::detail::Cf got = data[size_t(ky) * n + size_t(kx)];
+                EXPECT_NEAR(got.re, sum.real(), 1e-5 * n * n) << "n " << n << " k " << kx << "," << ky;
+                EXPECT_NEAR(got.im, sum.imag(), 1e-5 * n * n) << "n " << n << " k " << kx << "," << ky;
+            }
+    }
+}
+
 TEST(FftFloat, PrunedTransformsEqualTheFullOne)
 {
     using focus::detail::Cf;

@@ -21,7 +21,8 @@ inline Cf operator*(Cf a, Cf b) { return {a.re * b.re - a.im * b.im, a.re * b.im
 int fftSize(int atLeast);
 
 /// Forward transforms of one size: data[k] ← Σ_j data[j]·e^(−2πi jk/n), unnormalised. Stockham autosort
-/// (no bit reversal), radices 4, 2, 3, 5; the twiddles are computed once per plan.
+/// (no bit reversal), radices 4, 2, 3, 5; the twiddles are computed once per plan. A 2-D transform takes its
+/// rows and columns four at a time, each of the four a lane of the stages' innermost loops.
 class FftPlan {
 public:
     /// n must be a product of 2s, 3s and 5s.
@@ -37,6 +38,12 @@ public:
     void forward2dRows(Cf* data, Cf* scratch, int y0, int y1) const;
 
 private:
+    /// B transforms at once, element i of transform b at data[i·B + b]; scratch holds B·n values.
+    template <int B>
+    void batch(Cf* data, Cf* scratch) const;
+    /// Rows [y0, y1) of an n×n array (those with rowNonzero, when given), each transformed in place.
+    void rows(Cf* data, Cf* scratch, int y0, int y1, const uint8_t* rowNonzero) const;
+    /// Every column of an n×n array, in place.
     void columns(Cf* data, Cf* scratch) const;
 
     int n_;
