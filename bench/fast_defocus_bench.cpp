@@ -5,7 +5,8 @@
 // megapixels per second, every time as a ratio to the brute-force scatter of the flat frame at 4 px (disc)
 // measured in the same run, the accuracy of each fast run against the scatter of the same input, the peak
 // memory over the input's size, and one thread against two. With --memory instead: the peak memory of the fft
-// cases at 4 and 128 px (and the scatter's), each in a process of its own.
+// cases at 4 and 128 px (and the scatter's), each in a process of its own. With --blender-inputs DIR: the flat
+// frame as bench/blender_defocus.py feeds it to Blender's Defocus node.
 #include <benchmark/benchmark.h>
 
 #include <OpenImageIO/deepdata.h>
@@ -26,6 +27,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
+#include "focus/image_io.h"
 #include "focus/tuned_heap.h"
 
 namespace {
@@ -344,11 +346,30 @@ void printIsolatedPeaks()
             }
 }
 
+/// DIR/frame.exr, the flat frame (RGBA+Z, what focustool reads), and for Blender DIR/rgba.exr, its colour and
+/// alpha, and DIR/z.exr, its depth as a grey image (Blender's Image node gives only R, G, B and A), in float.
+int writeBlenderInputs(const std::string& dir)
+{
+    const OIIO::ImageBuf& frame = focus::bench::frame(kWidth, kHeight);
+    const OIIO::ImageBuf rgba = OIIO::ImageBufAlgo::channels(frame, 4, {0, 1, 2, 3});
+    const OIIO::ImageBuf depth = OIIO::ImageBufAlgo::channels(frame, 3, {4, 4, 4}, {}, {"R", "G", "B"});
+    std::string error;
+    if (!focus::writeImageAtomically(frame, dir + "/frame.exr", &error, "float")
+        || !focus::writeImageAtomically(rgba, dir + "/rgba.exr", &error, "float")
+        || !focus::writeImageAtomically(depth, dir + "/z.exr", &error, "float")) {
+        std::fprintf(stderr, "fast_defocus_bench: %s\n", error.c_str());
+        return 1;
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
     focus::reexecWithTunedHeap(argv);  // as focustool runs
+    if (argc == 3 && std::string(argv[1]) == "--blender-inputs")
+        return writeBlenderInputs(argv[2]);
     if (argc == 2 && std::string(argv[1]) == "--memory") {
         printIsolatedPeaks();
         return 0;
