@@ -118,6 +118,27 @@ TEST(FastDefocusExact, ThreadsChangeNoPixel)
     EXPECT_EQ(OIIO::ImageBufAlgo::compare(one, two, 0.0f, 0.0f).maxerror, 0.0);
 }
 
+TEST(FastDefocusExact, ReportsTheSlabsAndFragmentsItSpreadAndFreed)
+{
+    // The fft composite frees each slab's fragments once spread; what it reports must still be what it spread.
+    const OIIO::ImageBuf src = frame();
+    focus::DefocusStats stats[2];
+    const focus::DefocusMethod methods[2] = {focus::DefocusMethod::Layered, focus::DefocusMethod::Fft};
+    for (int m = 0; m < 2; ++m) {
+        focus::DefocusOptions options;
+        options.method = methods[m];
+        options.stats = &stats[m];
+        OIIO::ImageBuf out;
+        ASSERT_TRUE(focus::defocus(out, src, kLens, options)) << out.geterror();
+    }
+    EXPECT_GT(stats[0].slabs, 3);
+    EXPECT_EQ(stats[1].slabs, stats[0].slabs);
+    EXPECT_EQ(stats[1].fragments, stats[0].fragments);
+    EXPECT_GT(stats[1].filledFragments, 0);
+    EXPECT_EQ(stats[1].filledFragments, stats[0].filledFragments);
+    EXPECT_GT(stats[1].fftKernels, 0);
+}
+
 TEST(FastDefocusExact, TinyApertureGivesBackTheInput)
 {
     const OIIO::ImageBuf src = frame();
