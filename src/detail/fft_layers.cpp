@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/parallel.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <memory>
@@ -123,6 +124,10 @@ struct SlabPlan {
     int radius = 0;                        ///< widest table convolved
     int reach = 0;                         ///< widest table of any fragment
     KernelUse bounds;                      ///< output pixels of all the slab's fragments
+
+    /// The padded tile's first column or row for a tile starting at `tileBegin` (the whole tile's, for any
+    /// region): where pixel 0 of its transforms lies.
+    int paddedOrigin(int tileBegin) const { return tileBegin - radius; }
 };
 
 /// The slab's uses of every key, the rows shared between threads in bands and the bands' tallies merged.
@@ -252,7 +257,7 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
     const FftPlan& fft = *plan.fft;
     const int n = fft.size();
     const size_t area = size_t(n) * size_t(n);
-    const int ox = tile.xbegin - plan.radius, oy = tile.ybegin - plan.radius;  // the whole tile's, for any region
+    const int ox = plan.paddedOrigin(tile.xbegin), oy = plan.paddedOrigin(tile.ybegin);
     const ChannelPairs pairs(*job.groups);
     t.sums.assign(area * size_t(pairs.count), Cf{});
     t.image.resize(area);
@@ -314,9 +319,8 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
     t.contributions.resize(plan.spectra.size());
     for (std::vector<Contribution>& kernel : t.contributions)
         kernel.clear();
-    bool convolves = false;
     const int n = plan.fft ? plan.fft->size() : 0;
-    const int ox = tile.xbegin - plan.radius, oy = tile.ybegin - plan.radius;  // the padded tile's origin
+    const int ox = plan.paddedOrigin(tile.xbegin), oy = plan.paddedOrigin(tile.ybegin);
     t.scales.resize(layout.widestGroup + 1);
     for (const FragmentRows* part : slab.parts())
         forEachFragmentNear(f, *part, layer, plan.reach, [&](uint32_t i, int ix, int iy) {
@@ -330,11 +334,10 @@ void spreadTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan& 
                 else if (const int x = floorDiv(ix, s) - ox, y = floorDiv(iy, s) - oy;
                          x >= 0 && x < n && y >= 0 && y < n) {  // beyond the padding its table misses the tile
                     t.contributions[size_t(kernel)].push_back({values, weight, uint16_t(x), uint16_t(y)});
-                    convolves = true;
                 }
             });
         });
-    if (convolves)
+    if (std::any_of(t.contributions.begin(), t.contributions.end(), [](const auto& k) { return !k.empty(); }))
         convolveTile(job, layout, plan, index, tile, layer, t);
 }
 

@@ -140,7 +140,7 @@ public:
         stats_.slabs = int(std::count_if(field_.slabs.begin(), field_.slabs.end(),
                                          [](const SlabFragments& s) { return s.size() > 0; }));  // the fft spends them
         field_.releaseRecords();
-        releaseFreedHeap();  // the in-fill's grids and the records, before the banks and spectra allocate
+        releaseFreedHeap();  // the in-fill's grid (and the records, when no in-fill freed them), before the banks
         stats_.inFillSeconds = timer_.lap();
         return true;
     }
