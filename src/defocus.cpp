@@ -121,7 +121,7 @@ bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens&
     detail::Banks banks;
     if (!detail::checkCocSize(range.maxRadius_px, outSpec, lens, &error)
         || !detail::buildBanks(inSpec, coc.depthChannel, inSpec.full_width / options.supersample, lens, options,
-                               range.minRadius_px, range.maxRadius_px, nthreads, banks, &error)) {
+                               range.minRadius_px, range.maxRadius_px, nullptr, nthreads, banks, &error)) {
         dst.errorfmt("{}", error);
         return false;
     }

@@ -46,7 +46,7 @@ namespace {
 constexpr double kSmallestNeighbourDifference = 1e-3;
 
 detail::LadderSpec ladderSpec(const Psf& psf, double minCocRadius_px, double maxCocRadius_px,
-                              const PsfBankOptions& options)
+                              const PsfBankOptions& options, const CocRadiusSet* served)
 {
     detail::LadderSpec spec;
     spec.psf = &psf;
@@ -58,6 +58,7 @@ detail::LadderSpec ladderSpec(const Psf& psf, double minCocRadius_px, double max
     // only the first ⌈P/2⌉ phases per axis (the paper's "values in only one quadrant").
     spec.computedPhases = psf.hasQuadrantSymmetry() ? (spec.subpixelPhases + 1) / 2 : spec.subpixelPhases;
     spec.nthreads = options.nthreads;
+    spec.served = served;
     return spec;
 }
 
@@ -86,11 +87,11 @@ void appendAllPhases(detail::LadderRung& rung, const detail::LadderSpec& spec, s
 }  // namespace
 
 PsfBank PsfBank::build(std::shared_ptr<const Psf> psf, double minCocRadius_px, double maxCocRadius_px,
-                       const PsfBankOptions& options)
+                       const PsfBankOptions& options, const CocRadiusSet* served)
 {
     OIIO::Timer timer;
     auto impl = std::make_shared<Impl>();
-    const detail::LadderSpec spec = ladderSpec(*psf, minCocRadius_px, maxCocRadius_px, options);
+    const detail::LadderSpec spec = ladderSpec(*psf, minCocRadius_px, maxCocRadius_px, options, served);
     std::vector<detail::LadderRung> rungs = detail::buildLadder(spec);
     impl->interpolation = options.interpolation;
     impl->phases = spec.subpixelPhases;

@@ -257,4 +257,73 @@ TEST(PsfBank, TablesDoNotDependOnTheThreadCount)
     }
 }
 
+/// Every served radius must find, in a bank built for a few radii, the levels, weights and tables that the
+/// whole ladder gives it.
+void expectServedLikeTheWholeLadder(const focus::PsfBank& served, const focus::PsfBank& whole,
+                                    const std::vector<double>& radii)
+{
+    for (double r : radii) {
+        SCOPED_TRACE(r);
+        const focus::PsfBank::Location a = served.locate(r), b = whole.locate(r);
+        EXPECT_EQ(served.levelRadius_px(a.level), whole.levelRadius_px(b.level));
+        EXPECT_EQ(a.upperWeight, b.upperWeight);
+        for (int phase = 0; phase < served.subpixelPhases(); ++phase) {
+            EXPECT_EQ(served.table(a.level, phase, 0).weights, whole.table(b.level, phase, 0).weights);
+            if (a.upperWeight > 0.0f) {
+                EXPECT_EQ(served.table(a.level + 1, phase, 0).weights, whole.table(b.level + 1, phase, 0).weights);
+            }
+        }
+    }
+}
+
+TEST(PsfBank, ServedRadiiGetTheWholeLaddersTables)
+{
+    const std::vector<double> radii{0.0, 0.37, 2.5, 2.5004, 7.9, 11.0};
+    focus::CocRadiusSet set(11.0);
+    for (double r : radii)
+        set.insert(-r);  // in front of focus: the radius's size is what is served
+    for (auto interpolation : {focus::TableInterpolation::Nearest, focus::TableInterpolation::Linear}) {
+        auto options = withPhases(2);
+        options.interpolation = interpolation;
+        const auto psf = realPsf(focus::PsfKind::Lommel);
+        const auto whole = focus::PsfBank::build(psf, 0.0, 11.0, options);
+        const auto served = focus::PsfBank::build(psf, 0.0, 11.0, options, &set);
+        expectServedLikeTheWholeLadder(served, whole, radii);
+        EXPECT_LT(served.levelCount(), whole.levelCount() / 4);
+        EXPECT_LE(served.measuredNeighbourDifference(), 0.02);
+    }
+}
+
+TEST(PsfBank, ServedBankIntegratesOnlyTheIntervalsAroundItsRadii)
+{
+    focus::CocRadiusSet set(8.0);
+    set.insert(5.0);
+    auto psf = std::make_shared<BoxPsf>();
+    const auto bank = focus::PsfBank::build(psf, 1.0, 8.0, withPhases(1), &set);
+    EXPECT_EQ(psf->integrations.load(), bank.levelCount());
+    EXPECT_LE(bank.levelCount(), 6);  // two seed rungs and the bisections between them
+    EXPECT_LE(bank.levelRadius_px(0), 5.0);
+    EXPECT_GE(bank.levelRadius_px(bank.levelCount() - 1), 5.0);
+}
+
+TEST(PsfBank, ServedRadiiBeyondTheRangeTakeTheEndLevels)
+{
+    focus::CocRadiusSet set(20.0);
+    set.insert(0.5);
+    set.insert(20.0);
+    const auto whole = focus::PsfBank::build(std::make_shared<BoxPsf>(), 2.0, 5.0, withPhases(1));
+    const auto served = focus::PsfBank::build(std::make_shared<BoxPsf>(), 2.0, 5.0, withPhases(1), &set);
+    expectServedLikeTheWholeLadder(served, whole, {0.5, 20.0});
+    EXPECT_EQ(served.levelRadius_px(0), 2.0);
+    EXPECT_EQ(served.levelRadius_px(served.levelCount() - 1), 5.0);
+}
+
+TEST(PsfBank, EmptyServedSetKeepsOneLevel)
+{
+    const focus::CocRadiusSet none(5.0);
+    const auto bank = focus::PsfBank::build(std::make_shared<BoxPsf>(), 1.0, 5.0, withPhases(1), &none);
+    EXPECT_EQ(bank.levelCount(), 1);
+    EXPECT_EQ(bank.lookup(3.0)[0].table, &bank.table(0));
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "focus/coc_radius_set.h"
 #include "focus/psf.h"
 
 namespace focus {
@@ -46,8 +47,12 @@ public:
     /// Builds normalised tables (eqs. 23–24) for CoC radii covering [minCocRadius_px, maxCocRadius_px], at
     /// every phase; a quadrant-symmetric kernel integrates phase k and mirrors it for phase P − 1 − k.
     /// Exact zero rings around a table are trimmed, so a table's radius is that of its support.
+    /// With `served`, only the ladder's intervals that hold one of its radii are integrated: every served radius
+    /// gets the levels, tables and weights it gets from the whole ladder (a frame of a few depths needs a few
+    /// dozen of its hundreds of levels), while a radius elsewhere gets the nearest level integrated, which may
+    /// lie farther than ε from it. levelCount() counts the levels integrated.
     static PsfBank build(std::shared_ptr<const Psf> psf, double minCocRadius_px, double maxCocRadius_px,
-                         const PsfBankOptions& options);
+                         const PsfBankOptions& options, const CocRadiusSet* served = nullptr);
 
     /// The table(s) for a sample of CoC radius cocRadius_px (≥ 0) at sub-pixel phase (phaseX, phaseY): the
     /// nearest level, or the two around it weighted (1 − t, t). Radii outside the ladder get its end level.
@@ -61,7 +66,8 @@ public:
     int subpixelPhases() const;
     const Psf& psf() const;
 
-    /// Largest L1 distance between neighbouring levels, measured while building.
+    /// Largest L1 distance between neighbouring levels, measured while building (with `served`, between the
+    /// neighbours of the served radii).
     double measuredNeighbourDifference() const;
     double buildSeconds() const;
     size_t memoryBytes() const;

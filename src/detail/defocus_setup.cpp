@@ -55,8 +55,8 @@ bool readSamples(const OIIO::ImageBuf& src, int supersample, SampleField& field,
 }
 
 bool buildBanks(const OIIO::ImageSpec& spec, int depthChannel, int outputWidth_px, const Lens& lens,
-                const DefocusOptions& options, double minRadius_px, double maxRadius_px, int nthreads, Banks& banks,
-                std::string* error)
+                const DefocusOptions& options, double minRadius_px, double maxRadius_px,
+                const CocRadiusSet* served, int nthreads, Banks& banks, std::string* error)
 {
     const std::vector<WavelengthGroup> wavelengthGroups =
         groupChannelsByWavelength(spec, depthChannel, options.channelWavelengths_nm, options.psf.wavelength_nm);
@@ -71,7 +71,7 @@ bool buildBanks(const OIIO::ImageSpec& spec, int depthChannel, int outputWidth_p
         std::shared_ptr<const Psf> psf = makePsf(params, lens, outputWidth_px, error);
         if (!psf)
             return false;
-        banks.banks.push_back(PsfBank::build(psf, minRadius_px, maxRadius_px, bankOptions));
+        banks.banks.push_back(PsfBank::build(psf, minRadius_px, maxRadius_px, bankOptions, served));
         banks.groups.push_back({wg.channels, &banks.banks.back()});
     }
     return true;

@@ -28,10 +28,11 @@ struct Banks {
 };
 
 /// One bank per wavelength group of `spec`'s spread channels (all but depthChannel and the data channels),
-/// covering CoC radii [minRadius_px, maxRadius_px] (Fig. 10). `outputWidth_px`: the tables are in output pixels.
+/// covering CoC radii [minRadius_px, maxRadius_px] (Fig. 10), or only the radii of `served` within it (see
+/// PsfBank::build). `outputWidth_px`: the tables are in output pixels.
 bool buildBanks(const OIIO::ImageSpec& spec, int depthChannel, int outputWidth_px, const Lens& lens,
-                const DefocusOptions& options, double minRadius_px, double maxRadius_px, int nthreads, Banks& banks,
-                std::string* error);
+                const DefocusOptions& options, double minRadius_px, double maxRadius_px,
+                const CocRadiusSet* served, int nthreads, Banks& banks, std::string* error);
 
 /// A circle wider than the frame's diagonal spreads each sample thinly over all of it and needs tables of
 /// billions of entries: almost always depth in other units than the lens's. False with *error then.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "detail/parallel.h"
 #include "detail/sample_levels.h"
@@ -38,6 +39,21 @@ void assignLevels(FragmentRows& part, const std::vector<ChannelGroup>& groups, s
 }
 
 }  // namespace
+
+CocRadiusSet fragmentRadii(const FragmentField& field, double maxRadius_px, int nthreads)
+{
+    CocRadiusSet all(maxRadius_px);
+    std::mutex merging;
+    OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
+        CocRadiusSet slab(maxRadius_px);
+        for (const FragmentRows* part : field.slabs[size_t(i)].parts())
+            for (float r : part->radius_px)
+                slab.insert(r);
+        const std::lock_guard<std::mutex> lock(merging);
+        all.merge(slab);
+    }, parallelItems(nthreads));
+    return all;
+}
 
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads)
 {

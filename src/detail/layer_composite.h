@@ -13,6 +13,10 @@
 
 namespace focus::detail {
 
+/// The |CoC radii| of field's fragments (samples' and fills'), before their levels are assigned: what the banks
+/// need to serve. Radii above maxRadius_px count as maxRadius_px.
+CocRadiusSet fragmentRadii(const FragmentField& field, double maxRadius_px, int nthreads);
+
 /// field's fragments' levels on every group's ladder and each slab's widest table.
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads);
 

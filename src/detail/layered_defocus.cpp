@@ -149,8 +149,12 @@ public:
     /// error is already on dst).
     bool composite(OIIO::ImageBuf& dst, OIIO::ROI roi, std::string& error)
     {
+        // Only the tables the fragments use are integrated, except where the fft merges neighbouring levels
+        // (fftMergedLevels), which must then be the ladder's neighbours.
+        const bool merging = options_.method == DefocusMethod::Fft && options_.fftMergedLevels > 0;
+        const CocRadiusSet served = merging ? CocRadiusSet() : fragmentRadii(field_, radii_.max_px, nthreads_);
         if (!buildBanks(fragmentSpec_, -1, outSpec_.full_width, lens_, options_, radii_.min_px, radii_.max_px,
-                        nthreads_, banks_, &error))
+                        merging ? nullptr : &served, nthreads_, banks_, &error))
             return false;
         timer_.lap();
         assignFragmentLevels(field_, banks_.groups, nthreads_);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 
 #include "detail/parallel.h"
 #include "detail/psf_table_ops.h"
@@ -29,6 +30,37 @@ std::vector<double> seedRadii(const LadderSpec& spec)
         radii.push_back(std::min(spec.maxCocRadius_px, std::max(r * ratio, r + kSeedStep_px)));
     }
     return radii;
+}
+
+/// Whether the interval [lo, hi] between two rungs is needed: without a served set every one is; the first
+/// interval also serves the radii below it and the last those above (lookups there take the end rungs).
+bool served(const LadderSpec& spec, double lo, double hi, bool first, bool last)
+{
+    return spec.served == nullptr
+           || spec.served->meets(first ? 0.0 : lo, last ? std::numeric_limits<double>::infinity() : hi);
+}
+
+/// The seed radii's rungs that bound a needed interval, each linked to the next when their interval is needed.
+std::vector<LadderRung> seedRungs(const LadderSpec& spec)
+{
+    const std::vector<double> radii = seedRadii(spec);
+    const size_t n = radii.size();
+    std::vector<bool> needed(n, false);  // needed[i]: the interval from radii[i] to radii[i + 1]
+    for (size_t i = 0; i + 1 < n; ++i)
+        needed[i] = served(spec, radii[i], radii[i + 1], i == 0, i + 2 == n);
+    std::vector<LadderRung> rungs;
+    for (size_t i = 0; i < n; ++i)
+        if (needed[i] || (i > 0 && needed[i - 1]) || n == 1) {
+            rungs.emplace_back();
+            rungs.back().cocRadius_px = radii[i];
+            rungs.back().linked = needed[i];
+        }
+    if (rungs.empty()) {  // an empty served set: one rung, so that lookups still find a table
+        rungs.emplace_back();
+        rungs.back().cocRadius_px = radii[0];
+        rungs.back().linked = false;
+    }
+    return rungs;
 }
 
 std::vector<PsfTable> rungTables(const LadderSpec& spec, double cocRadius_px)
@@ -73,25 +105,30 @@ void completeRungs(const LadderSpec& spec, std::vector<LadderRung>& rungs)
             rungs[i].tables = rungTables(spec, rungs[i].cocRadius_px);
     });
     forEachIndex(rungs.size() - 1, spec.nthreads, [&](int64_t i) {
-        if (rungs[i].differenceToNext < 0.0)
+        if (rungs[i].linked && rungs[i].differenceToNext < 0.0)
             rungs[i].differenceToNext = rungDifference(rungs[i], rungs[i + 1]);
     });
 }
 
-/// Bisects every interval whose tables differ by more than ε and are still wider than the floor.
-/// False when no interval needed it.
+/// Bisects every linked interval whose tables differ by more than ε and are still wider than the floor; of the
+/// two halves, those a served radius needs stay linked. False when no interval needed it.
 bool bisectWideIntervals(const LadderSpec& spec, std::vector<LadderRung>& rungs)
 {
     std::vector<LadderRung> refined;
     refined.reserve(rungs.size() * 2);
     bool bisected = false;
     for (size_t i = 0; i < rungs.size(); ++i) {
-        const bool split = i + 1 < rungs.size() && rungs[i].differenceToNext > spec.maxNeighbourDifference
+        const bool split = i + 1 < rungs.size() && rungs[i].linked
+                           && rungs[i].differenceToNext > spec.maxNeighbourDifference
                            && rungs[i + 1].cocRadius_px - rungs[i].cocRadius_px >= 2.0 * kSpacingFloor_px;
         refined.push_back(std::move(rungs[i]));
         if (split) {
+            const double lo = refined.back().cocRadius_px, hi = rungs[i + 1].cocRadius_px;
+            const bool first = i == 0, last = i + 2 == rungs.size();
             LadderRung mid;
-            mid.cocRadius_px = 0.5 * (refined.back().cocRadius_px + rungs[i + 1].cocRadius_px);
+            mid.cocRadius_px = 0.5 * (lo + hi);
+            mid.linked = served(spec, mid.cocRadius_px, hi, false, last);
+            refined.back().linked = served(spec, lo, mid.cocRadius_px, first, false);
             refined.back().differenceToNext = -1.0;
             refined.push_back(std::move(mid));
             bisected = true;
@@ -107,11 +144,7 @@ double phaseOffset_px(int phase, int phases) { return (phase + 0.5) / phases - 0
 
 std::vector<LadderRung> buildLadder(const LadderSpec& spec)
 {
-    std::vector<LadderRung> rungs;
-    for (double r : seedRadii(spec)) {
-        rungs.emplace_back();
-        rungs.back().cocRadius_px = r;
-    }
+    std::vector<LadderRung> rungs = seedRungs(spec);
     completeRungs(spec, rungs);
     while (bisectWideIntervals(spec, rungs))
         completeRungs(spec, rungs);
