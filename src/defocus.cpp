@@ -118,10 +118,11 @@ bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens&
     if (options.progress)
         options.progress(0.0f);
     const detail::CocRange range = detail::measureCocRange(field, coc, nthreads);
+    const CocRadiusSet served = detail::measureCocRadii(field, coc, range.maxRadius_px, nthreads);
     detail::Banks banks;
     if (!detail::checkCocSize(range.maxRadius_px, outSpec, lens, &error)
         || !detail::buildBanks(inSpec, coc.depthChannel, inSpec.full_width / options.supersample, lens, options,
-                               range.minRadius_px, range.maxRadius_px, nullptr, nthreads, banks, &error)) {
+                               range.minRadius_px, range.maxRadius_px, &served, nthreads, banks, &error)) {
         dst.errorfmt("{}", error);
         return false;
     }

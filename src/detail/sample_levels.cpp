@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "detail/parallel.h"
 #include "focus/defocus.h"
@@ -58,6 +59,25 @@ CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nt
     }
     range.minRadius_px = range.usable > 0 ? lo : 0.0;
     return range;
+}
+
+CocRadiusSet measureCocRadii(const SampleField& field, const DepthToCoc& coc, double maxRadius_px, int nthreads)
+{
+    CocRadiusSet all(maxRadius_px);
+    std::mutex merging;
+    // Rows in a few chunks, each with a set of its own merged into `all`: a set per row would take more memory
+    // than the samples at large radii.
+    OIIO::parallel_for_chunked(int64_t(field.window.ybegin), int64_t(field.window.yend), 0,
+                               [&](int64_t y0, int64_t y1) {
+                                   CocRadiusSet chunk(maxRadius_px);
+                                   for (int64_t y = y0; y < y1; ++y)
+                                       for (int x = field.window.xbegin; x < field.window.xend; ++x)
+                                           chunk.insert(coc.cocRadius_px(field, field.sampleIndex(x, int(y))));
+                                   const std::lock_guard<std::mutex> lock(merging);
+                                   all.merge(chunk);
+                               },
+                               parallelItems(nthreads));
+    return all;
 }
 
 int largestTableRadius(const PsfBank& bank, int highestLevel)

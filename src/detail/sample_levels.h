@@ -28,6 +28,9 @@ struct CocRange {
 /// The range of CoC radii in the field: the span the bank's ladder must cover (Fig. 10).
 CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nthreads);
 
+/// The |CoC radii| of the field's usable samples, kept up to maxRadius_px: what the banks need to serve.
+CocRadiusSet measureCocRadii(const SampleField& field, const DepthToCoc& coc, double maxRadius_px, int nthreads);
+
 /// Largest radius of the tables at levels 0 … highestLevel of `bank`, over every phase: how far a sample reaches.
 int largestTableRadius(const PsfBank& bank, int highestLevel);
 
