@@ -17,6 +17,7 @@ constexpr std::complex<double> kThreeQuarterTurnBack(-0.70710678118654752440, -0
 struct IndefiniteIntegral {
     GaussLegendre rule{kPoints};
     double matrix[kPoints][kPoints] = {};
+    double transposed[kPoints][kPoints] = {};  ///< transposed[j][i] = matrix[i][j]
 
     IndefiniteIntegral()
     {
@@ -28,6 +29,9 @@ struct IndefiniteIntegral {
                     matrix[i][j] += halfLength * rule.weight[size_t(k)] * lagrange(j, t);
             }
         }
+        for (int i = 0; i < kPoints; ++i)
+            for (int j = 0; j < kPoints; ++j)
+                transposed[j][i] = matrix[i][j];
     }
 
     double lagrange(int j, double t) const
@@ -91,11 +95,18 @@ void LommelMarch::nextPanel(double* intensity)
     ++panel_;
     const double halfWidth = 0.5 * panelWidth_v_;
     const double scale = 4.0 / (u_ * u_);  // (2/u)², eq. 14
+    // Σ_j matrix[i][j]·values_j for every node i at once, j outermost: the nodes are independent lanes (which
+    // the compiler vectorises) and each sum runs over j in the same order as row by row.
+    double re[kPoints] = {}, im[kPoints] = {};
+    for (int j = 0; j < kPoints; ++j) {
+        const double valueRe = values_[size_t(j)].real(), valueIm = values_[size_t(j)].imag();
+        for (int i = 0; i < kPoints; ++i) {
+            re[i] += integral.transposed[j][i] * valueRe;
+            im[i] += integral.transposed[j][i] * valueIm;
+        }
+    }
     for (int i = 0; i < kPoints; ++i) {
-        std::complex<double> c = 0.0;
-        for (int j = 0; j < kPoints; ++j)
-            c += integral.matrix[i][j] * values_[size_t(j)];
-        c = accumulated_ + halfWidth * c;
+        const std::complex<double> c = accumulated_ + halfWidth * std::complex<double>(re[i], im[i]);
         intensity[i] = scale * std::norm(w0_ - std::complex<double>(0.0, 1.0) * c);
     }
     std::complex<double> total = 0.0;
