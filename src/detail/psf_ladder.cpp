@@ -34,7 +34,7 @@ std::vector<double> seedRadii(const LadderSpec& spec)
 
 /// Whether the interval [lo, hi] between two rungs is needed: without a served set every one is; the first
 /// interval also serves the radii below it and the last those above (lookups there take the end rungs).
-bool served(const LadderSpec& spec, double lo, double hi, bool first, bool last)
+bool intervalServed(const LadderSpec& spec, double lo, double hi, bool first, bool last)
 {
     return spec.served == nullptr
            || spec.served->meets(first ? 0.0 : lo, last ? std::numeric_limits<double>::infinity() : hi);
@@ -47,7 +47,7 @@ std::vector<LadderRung> seedRungs(const LadderSpec& spec)
     const size_t n = radii.size();
     std::vector<bool> needed(n, false);  // needed[i]: the interval from radii[i] to radii[i + 1]
     for (size_t i = 0; i + 1 < n; ++i)
-        needed[i] = served(spec, radii[i], radii[i + 1], i == 0, i + 2 == n);
+        needed[i] = intervalServed(spec, radii[i], radii[i + 1], i == 0, i + 2 == n);
     std::vector<LadderRung> rungs;
     for (size_t i = 0; i < n; ++i)
         if (needed[i] || (i > 0 && needed[i - 1]) || n == 1) {
@@ -127,8 +127,8 @@ bool bisectWideIntervals(const LadderSpec& spec, std::vector<LadderRung>& rungs)
             const bool first = i == 0, last = i + 2 == rungs.size();
             LadderRung mid;
             mid.cocRadius_px = 0.5 * (lo + hi);
-            mid.linked = served(spec, mid.cocRadius_px, hi, false, last);
-            refined.back().linked = served(spec, lo, mid.cocRadius_px, first, false);
+            mid.linked = intervalServed(spec, mid.cocRadius_px, hi, false, last);
+            refined.back().linked = intervalServed(spec, lo, mid.cocRadius_px, first, false);
             refined.back().differenceToNext = -1.0;
             refined.push_back(std::move(mid));
             bisected = true;
