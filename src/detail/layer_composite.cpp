@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 
 #include "detail/parallel.h"
 #include "detail/sample_levels.h"
@@ -42,17 +41,13 @@ void assignLevels(FragmentRows& part, const std::vector<ChannelGroup>& groups, s
 
 CocRadiusSet fragmentRadii(const FragmentField& field, double maxRadius_px, int nthreads)
 {
-    CocRadiusSet all(maxRadius_px);
-    std::mutex merging;
-    OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
-        CocRadiusSet slab(maxRadius_px);
-        for (const FragmentRows* part : field.slabs[size_t(i)].parts())
-            for (float r : part->radius_px)
-                slab.insert(r);
-        const std::lock_guard<std::mutex> lock(merging);
-        all.merge(slab);
-    }, parallelItems(nthreads));
-    return all;
+    return gatherCocRadii(0, int64_t(field.slabs.size()), maxRadius_px, nthreads,
+                          [&](int64_t first, int64_t last, CocRadiusSet& radii) {
+                              for (int64_t i = first; i < last; ++i)
+                                  for (const FragmentRows* part : field.slabs[size_t(i)].parts())
+                                      for (float r : part->radius_px)
+                                          radii.insert(r);
+                          });
 }
 
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads)

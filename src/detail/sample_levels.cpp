@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
 #include "detail/parallel.h"
 #include "focus/defocus.h"
@@ -63,21 +62,12 @@ CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nt
 
 CocRadiusSet measureCocRadii(const SampleField& field, const DepthToCoc& coc, double maxRadius_px, int nthreads)
 {
-    CocRadiusSet all(maxRadius_px);
-    std::mutex merging;
-    // Rows in a few chunks, each with a set of its own merged into `all`: a set per row would take more memory
-    // than the samples at large radii.
-    OIIO::parallel_for_chunked(int64_t(field.window.ybegin), int64_t(field.window.yend), 0,
-                               [&](int64_t y0, int64_t y1) {
-                                   CocRadiusSet chunk(maxRadius_px);
-                                   for (int64_t y = y0; y < y1; ++y)
-                                       for (int x = field.window.xbegin; x < field.window.xend; ++x)
-                                           chunk.insert(coc.cocRadius_px(field, field.sampleIndex(x, int(y))));
-                                   const std::lock_guard<std::mutex> lock(merging);
-                                   all.merge(chunk);
-                               },
-                               parallelItems(nthreads));
-    return all;
+    return gatherCocRadii(field.window.ybegin, field.window.yend, maxRadius_px, nthreads,
+                          [&](int64_t y0, int64_t y1, CocRadiusSet& radii) {
+                              for (int64_t y = y0; y < y1; ++y)
+                                  for (int x = field.window.xbegin; x < field.window.xend; ++x)
+                                      radii.insert(coc.cocRadius_px(field, field.sampleIndex(x, int(y))));
+                          });
 }
 
 int largestTableRadius(const PsfBank& bank, int highestLevel)

@@ -1,8 +1,12 @@
 // The focus processor's per-sample pass: depth → signed circle of confusion → where it falls on each group's
 // ladder of PSF tables (Potmesil & Chakravarty §3.2, "the table nearest to the sample's z' depth").
 #pragma once
+#include <OpenImageIO/parallel.h>
+
+#include <mutex>
 #include <vector>
 
+#include "detail/parallel.h"
 #include "detail/scatter.h"
 #include "focus/lens.h"
 
@@ -27,6 +31,22 @@ struct CocRange {
 
 /// The range of CoC radii in the field: the span the bank's ladder must cover (Fig. 10).
 CocRange measureCocRange(const SampleField& field, const DepthToCoc& coc, int nthreads);
+
+/// The radii that fill(first, last, set) inserts into `set` for the items [begin, end), in parallel chunks, each
+/// into a set of its own merged into the result: a set per item would take more memory than the items.
+template <class Fill>
+CocRadiusSet gatherCocRadii(int64_t begin, int64_t end, double maxRadius_px, int nthreads, Fill&& fill)
+{
+    CocRadiusSet all(maxRadius_px);
+    std::mutex merging;
+    OIIO::parallel_for_chunked(begin, end, 0, [&](int64_t first, int64_t last) {
+        CocRadiusSet chunk(maxRadius_px);
+        fill(first, last, chunk);
+        const std::lock_guard<std::mutex> lock(merging);
+        all.merge(chunk);
+    }, parallelItems(nthreads));
+    return all;
+}
 
 /// The |CoC radii| of the field's usable samples, kept up to maxRadius_px: what the banks need to serve.
 CocRadiusSet measureCocRadii(const SampleField& field, const DepthToCoc& coc, double maxRadius_px, int nthreads);
