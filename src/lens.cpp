@@ -40,16 +40,17 @@ double imageDistance_mm(const Lens& lens, double objectDistance_mm)
 
 double signedCircleOfConfusion_mm(const Lens& lens, double depth_mm)
 {
-    const double F = lens.focalLength_mm;
     const double aperture = lens.apertureDiameter_mm();
     // (1/z_f − 1/z) is positive behind the focus plane; both models share it:
     //  FixedFieldOfView: C = (F/n)·F·|1/z − 1/z_f|   (film at F, the pinhole render's scale)
     //  Potmesil (eq. 9): C = |V_D − V_P|·(F/n)/V_D = (F/n)·V_P·|1/z − 1/z_f|   (film at V_P)
     const double defocus = 1.0 / lens.focusDistance_mm - 1.0 / depth_mm;
-    const double filmDistance = lens.cocModel == CocModel::Potmesil
-                                    ? imageDistance_mm(lens, lens.focusDistance_mm)
-                                    : F;
-    return aperture * filmDistance * defocus;
+    return aperture * filmDistance_mm(lens) * defocus;
+}
+
+double filmDistance_mm(const Lens& lens)
+{
+    return lens.cocModel == CocModel::Potmesil ? imageDistance_mm(lens, lens.focusDistance_mm) : lens.focalLength_mm;
 }
 
 double circleOfConfusion_mm(const Lens& lens, double depth_mm)

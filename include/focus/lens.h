@@ -36,6 +36,10 @@ std::string validateLens(const Lens& lens);
 /// Image distance V for an object at distance D (eq. 2: 1/D + 1/V = 1/F). Infinite at D = F.
 double imageDistance_mm(const Lens& lens, double objectDistance_mm);
 
+/// Lens-to-film distance of the CoC model: V_P, the image distance of the focus plane, for CocModel::Potmesil
+/// (eq. 9); F for CocModel::FixedFieldOfView (the pinhole render's scale).
+double filmDistance_mm(const Lens& lens);
+
 /// Signed diameter of the circle of confusion on the film, in mm, for a point at planar depth `depth_mm`:
 /// positive behind the focus plane, negative in front of it (the sign tells a bokeh's orientation).
 double signedCircleOfConfusion_mm(const Lens& lens, double depth_mm);

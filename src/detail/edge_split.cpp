@@ -65,14 +65,16 @@ public:
         }, parallelItems(nthreads));
     }
 
-    /// The split samples of pixel (x, y) appended to `out` (channels per sample); their count.
-    int split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const;
-    /// Pixel (x, y)'s samples as they are, appended to `out`; their count.
-    int keep(int x, int y, std::vector<float>& out) const;
+    /// Pixel (x, y) split: its two samples appended to `out` (channels per sample), true; false, and `out` as it
+    /// was, when the pixel keeps its samples.
+    bool split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const;
 
 private:
     /// The pixel's sample when it holds exactly one, opaque; {nullptr} otherwise.
     Neighbour opaqueSample(int x, int y) const;
+    /// Whether an opaque 8-neighbour of (x, y) lies a step (kStepSlabs) beyond `slab`: most pixels have none,
+    /// and are known to keep their samples before any mean is taken.
+    bool hasFartherNeighbour(int x, int y, int slab) const;
     void accumulate(Side& side, const Neighbour& n) const;
     void finish(Side& side) const;
     /// w of c = w·f + (1 − w)·b, held where the side keeping the residual would turn negative; 1 when f ≈ b.
@@ -155,23 +157,11 @@ void EdgeSplitter::writeSplit(const float* c, const Side& same, const Side& fart
     farSample[z_] = farSample[z_ + 1] = farther.depth;
 }
 
-int EdgeSplitter::keep(int x, int y, std::vector<float>& out) const
-{
-    const int64_t p = int64_t(index(x, y));
-    const int n = deep_.samples(p);
-    if (n > 0) {
-        const float* v = static_cast<const float*>(deep_.data_ptr(p, 0, 0));
-        out.insert(out.end(), v, v + size_t(n) * size_t(channels_));
-    }
-    return n;
-}
-
-int EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const
+bool EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& scratch) const
 {
     const Neighbour centre = opaqueSample(x, y);
-    const auto keep = [&]() { return this->keep(x, y, out); };
-    if (!centre.values)
-        return keep();
+    if (!centre.values || !hasFartherNeighbour(x, y, centre.slab))
+        return false;
     Side &same = scratch.same, &farther = scratch.farther;
     same.reset(channels_), farther.reset(channels_);
     for (int dy = -1; dy <= 1; ++dy)
@@ -182,16 +172,27 @@ int EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& scr
         }
     // Renderers give an edge pixel the nearest depth (a min filter, as ours) or the centre ray's: a pixel with
     // the far depth is taken as far, so only a pixel nearer than some neighbours is taken as mixed.
-    if (!farther.count || !same.count)
-        return keep();
+    if (!same.count)
+        return false;
     finish(farther), finish(same);
     const float w = nearShare(centre.values, same.mean, farther.mean);
     if (w < kLeastShare || w > 1.0f - kLeastShare)
-        return keep();
+        return false;
     const size_t first = out.size();
     out.resize(first + 2 * size_t(channels_));
     writeSplit(centre.values, same, farther, w, &out[first], &out[first + size_t(channels_)]);
-    return 2;
+    return true;
+}
+
+bool EdgeSplitter::hasFartherNeighbour(int x, int y, int slab) const
+{
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0};
+            if (n.values && n.slab >= slab + kStepSlabs)
+                return true;
+        }
+    return false;
 }
 
 }  // namespace
@@ -202,32 +203,38 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
     const OIIO::ROI roi = samples.roi();
     const int channels = samples.nchannels();
     const EdgeSplitter splitter(samples, coc, slabs, alphaChannel, nthreads);
-    std::vector<std::vector<float>> rows(size_t(roi.height()));
-    std::vector<unsigned> counts(roi.npixels());
+    // Each row's split pixels' samples, in order; the other pixels are copied from `samples` itself.
+    std::vector<std::vector<float>> splitRows(size_t(roi.height()));
+    std::vector<char> isSplit(roi.npixels(), 0);
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
         const size_t r = size_t(y - roi.ybegin);
         SplitScratch scratch;
-        for (int x = roi.xbegin; x < roi.xend; ++x) {
-            const bool splits = !region.defined() || region.contains(x, int(y));
-            counts[r * size_t(roi.width()) + size_t(x - roi.xbegin)] =
-                unsigned(splits ? splitter.split(x, int(y), rows[r], scratch) : splitter.keep(x, int(y), rows[r]));
-        }
+        for (int x = roi.xbegin; x < roi.xend; ++x)
+            if (!region.defined() || region.contains(x, int(y)))
+                isSplit[r * size_t(roi.width()) + size_t(x - roi.xbegin)] =
+                    splitter.split(x, int(y), splitRows[r], scratch);
     }, parallelItems(nthreads));
-    const long long split = std::count(counts.begin(), counts.end(), 2u);
+    const long long split = std::count(isSplit.begin(), isSplit.end(), char(1));
     if (split == 0)
         return 0;  // the samples as they are
+    const OIIO::DeepData& in = *samples.deepdata();
+    std::vector<unsigned> counts(roi.npixels());
+    for (size_t p = 0; p < counts.size(); ++p)
+        counts[p] = isSplit[p] ? 2u : unsigned(in.samples(int64_t(p)));
     OIIO::ImageBuf out(samples.spec());
     OIIO::DeepData& deep = *out.deepdata();
     deep.set_all_samples(counts);
     deep.data_ptr(0, 0, 0);  // allocates, once, before the threads write into it
-    OIIO::parallel_for(int64_t(0), int64_t(rows.size()), [&](int64_t r) {
-        size_t offset = 0;
+    OIIO::parallel_for(int64_t(0), int64_t(splitRows.size()), [&](int64_t r) {
+        const float* next = splitRows[size_t(r)].data();
         for (int i = 0; i < roi.width(); ++i) {
             const int64_t pixel = r * roi.width() + i;
             const size_t floats = size_t(counts[size_t(pixel)]) * size_t(channels);
-            if (floats)
-                std::memcpy(deep.data_ptr(pixel, 0, 0), &rows[size_t(r)][offset], floats * sizeof(float));
-            offset += floats;
+            if (!floats)
+                continue;
+            const bool own = isSplit[size_t(pixel)];
+            std::memcpy(deep.data_ptr(pixel, 0, 0), own ? next : in.data_ptr(pixel, 0, 0), floats * sizeof(float));
+            next += own ? floats : 0;
         }
     }, parallelItems(nthreads));
     samples = std::move(out);

@@ -147,6 +147,8 @@ RadiusRange bandRadii(const OIIO::ImageBuf& samples, int ybegin, int yend, const
             const PixelValues value(deep, p);
             for (int s = 0; s < deep.samples(p); ++s)
                 for (int c : {zc, zbc}) {
+                    if (c == zbc && value(s, zbc) == value(s, zc))
+                        continue;  // a point sample: one radius
                     const double r = std::abs(coc.radius_px(value(s, c)));
                     range.min_px = std::min(range.min_px, r);
                     range.max_px = std::max(range.max_px, r);

@@ -29,18 +29,14 @@ double SlabScale::radiusAt(double u) const
 int SlabScale::slab(double radius_px) const { return int(std::lround(position(radius_px))); }
 
 DepthCoc::DepthCoc(const Lens& lens, int inputWidth_px, int supersample)
-    : lens_(&lens), inputWidth_px_(inputWidth_px), supersample_(supersample),
+    : supersample_(supersample), unit_mm_(millimetresPer(lens.sceneUnits)),
+      inverseFocus_per_mm_(1.0 / lens.focusDistance_mm),
+      apertureFilm_mm2_(lens.apertureDiameter_mm() * filmDistance_mm(lens)),
+      pixels_per_mm_(pixelsPerMillimetre(lens, inputWidth_px)),
       infinityRadius_px_(0.5 * signedCircleOfConfusion_px(lens, std::numeric_limits<double>::infinity(), inputWidth_px)
                          / supersample),
-      focusDepth_(lens.focusDistance_mm / millimetresPer(lens.sceneUnits))
+      focusDepth_(lens.focusDistance_mm / unit_mm_)
 {
-}
-
-double DepthCoc::radius_px(double depth) const
-{
-    if (std::isinf(depth) && depth > 0.0)
-        return infinityRadius_px_;
-    return sampleCocRadius_px(*lens_, depth, inputWidth_px_, supersample_);
 }
 
 double DepthCoc::depth(double radius_px) const

@@ -3,6 +3,9 @@
 // circle-of-confusion radius, so that within one every sample blurs alike: the error of adding instead of
 // occluding is bounded by the slab's spread of radii.
 #pragma once
+#include <cmath>
+#include <limits>
+
 #include "focus/lens.h"
 
 namespace focus::detail {
@@ -33,13 +36,23 @@ public:
     DepthCoc(const Lens& lens, int inputWidth_px, int supersample);
 
     /// Signed radius of planar depth `depth` (scene units); r∞ for +inf, NaN for depths that are not positive.
-    double radius_px(double depth) const;
+    /// sampleCocRadius_px's arithmetic, operation for operation (the same doubles), with the lens's factors taken
+    /// once: the layered defocus asks it of every sample several times.
+    double radius_px(double depth) const
+    {
+        if (std::isinf(depth) && depth > 0.0)
+            return infinityRadius_px_;
+        if (!std::isfinite(depth) || !(depth > 0.0))
+            return std::numeric_limits<double>::quiet_NaN();
+        const double diameter_px = apertureFilm_mm2_ * (inverseFocus_per_mm_ - 1.0 / (depth * unit_mm_)) * pixels_per_mm_;
+        return std::isfinite(diameter_px) ? 0.5 * diameter_px / supersample_ : std::numeric_limits<double>::quiet_NaN();
+    }
     /// The depth of signed radius r; +inf at and beyond r∞.
     double depth(double radius_px) const;
 
 private:
-    const Lens* lens_;
-    int inputWidth_px_, supersample_;
+    int supersample_;
+    double unit_mm_, inverseFocus_per_mm_, apertureFilm_mm2_, pixels_per_mm_;  ///< as signedCircleOfConfusion_px
     double infinityRadius_px_, focusDepth_;
 };
 
