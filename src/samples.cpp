@@ -121,28 +121,27 @@ struct RowSamples {
 
 bool usableDepth(double z) { return z > 0.0; }  // false for NaN; +inf is "infinitely far"
 
-/// One flat pixel as at most one point sample.
+/// One flat pixel as at most one point sample, written in place at the end of the row's values (the row has
+/// room for all its pixels: no allocation per pixel).
 void flatPixel(const float* pixel, const Layout& layout, const DepthDecoder& decoder, int x, int y, RowSamples& row)
 {
-    std::vector<float> sample(size_t(layout.channels()));
+    const size_t first = row.values.size();
+    row.values.resize(first + size_t(layout.channels()));
+    float* sample = &row.values[first];
     bool any = false;
     for (int c = 0; c < layout.colourChannels(); ++c) {
-        sample[size_t(c)] = layout.valueOf(c, [&](int i) { return pixel[i]; });
-        any = any || (layout.source[size_t(c)] >= 0 && sample[size_t(c)] != 0.0f);
-    }
-    if (!any) {
-        row.counts.push_back(0);
-        return;
+        sample[c] = layout.valueOf(c, [&](int i) { return pixel[i]; });
+        any = any || (layout.source[size_t(c)] >= 0 && sample[c] != 0.0f);
     }
     const double alpha = layout.srcAlpha >= 0 ? pixel[size_t(layout.srcAlpha)] : 1.0;
-    const double z = decoder.planar(pixel[size_t(layout.srcZ)], x, y, alpha);
-    if (!usableDepth(z)) {
-        ++row.skipped;
+    const double z = any ? decoder.planar(pixel[size_t(layout.srcZ)], x, y, alpha) : 0.0;
+    if (!any || !usableDepth(z)) {
+        row.skipped += any ? 1 : 0;
+        row.values.resize(first);
         row.counts.push_back(0);
         return;
     }
-    sample[size_t(layout.zChannel())] = sample[size_t(layout.zBackChannel())] = float(z);
-    row.values.insert(row.values.end(), sample.begin(), sample.end());
+    sample[layout.zChannel()] = sample[layout.zBackChannel()] = float(z);
     row.counts.push_back(1);
 }
 
@@ -240,6 +239,8 @@ bool toDeepSamples(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
             return;
         }
         const int channels = src.nchannels();
+        row.values.reserve(size_t(roi.width()) * size_t(layout.channels()));
+        row.counts.reserve(size_t(roi.width()));
         std::vector<float> pixels(size_t(roi.width()) * size_t(channels));
         src.get_pixels(OIIO::ROI(roi.xbegin, roi.xend, int(y), int(y) + 1, 0, 1, 0, channels), OIIO::TypeFloat,
                        pixels.data());

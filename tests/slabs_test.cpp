@@ -1,11 +1,13 @@
-// The layered defocus's depth-to-circle conversion: DepthCoc gives the very doubles sampleCocRadius_px gives
-// (the layered and the eq. 22 processors must agree on every circle), and its depth() undoes it.
+// The layered defocus's slabs and depth-to-circle conversion: SlabScale::slab is the rounded position its header
+// defines, also a hair either side of every edge; DepthCoc gives the very doubles sampleCocRadius_px gives (the
+// layered and the eq. 22 processors must agree on every circle), and its depth() undoes it.
 #include "detail/slabs.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "focus/defocus.h"
@@ -23,6 +25,36 @@ std::vector<focus::Lens> lenses()
             all.push_back(lens);
         }
     return all;
+}
+
+/// The slab of r as slabs.h defines it, round(u(r)) half away from zero, in the doubles of its logarithm.
+int definedSlab(double r, double width_px, double kappa)
+{
+    const double a = std::abs(r), knee_px = width_px / kappa;
+    const double u = a <= knee_px ? a / width_px : (1.0 + std::log(a / knee_px)) / kappa;
+    return int(std::lround(std::copysign(u, r)));
+}
+
+TEST(SlabScale, SlabIsTheRoundedPositionAlsoBesideEveryEdge)
+{
+    for (const auto& [width_px, kappa] : {std::pair(1.0, 0.125), std::pair(0.5, 0.3), std::pair(2.0, 0.01)}) {
+        const focus::detail::SlabScale slabs(width_px, kappa);
+        std::vector<double> radii{0.0, -0.0, width_px / kappa, 1e6, 1e12};
+        for (double r = 1e-3; r < 1e5; r *= 1.0021)
+            radii.push_back(r);
+        for (int k = 0; k < 120; ++k)
+            for (double edge : {slabs.lowerRadius_px(k), slabs.upperRadius_px(k)})
+                for (double r = std::nextafter(edge, 0.0), i = 0; i < 5; ++i, r = std::nextafter(r, 1e300))
+                    radii.push_back(r);
+        for (double r : radii)
+            for (double signedR : {r, -r})
+                ASSERT_EQ(slabs.slab(signedR), definedSlab(signedR, width_px, kappa))
+                    << "r " << signedR << " width " << width_px << " kappa " << kappa;
+        for (int k = -40; k <= 40; ++k) {  // each slab holds its own edges' interior
+            const double mid = 0.5 * (slabs.lowerRadius_px(k) + slabs.upperRadius_px(k));
+            EXPECT_EQ(slabs.slab(mid), k) << k;
+        }
+    }
 }
 
 TEST(DepthCoc, RadiusIsSampleCocRadiusToTheBit)

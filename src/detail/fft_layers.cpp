@@ -259,7 +259,7 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
     const size_t area = size_t(n) * size_t(n);
     const int ox = plan.paddedOrigin(tile.xbegin), oy = plan.paddedOrigin(tile.ybegin);
     const ChannelPairs pairs(*job.groups);
-    t.sums.assign(area * size_t(pairs.count), Cf{});
+    t.sums.resize(area * size_t(pairs.count));  // each pair's first kernel writes its sum: no zeroing
     t.image.resize(area);
     t.fft.resize(8 * size_t(n));
     std::vector<uint8_t> used(size_t(pairs.count), 0);
@@ -280,13 +280,20 @@ void convolveTile(const LayerJob& job, const GroupLayout& layout, const SlabPlan
             }
             fft.forward2d(t.image.data(), t.fft.data(), t.rowNonzero.data());  // a slab's edge leaves rows empty
             const size_t pair = size_t(pairs.first[g]) + p;
-            used[pair] = 1;
             Cf* sum = &t.sums[pair * area];
             const std::vector<Cf>& spectrum = plan.spectra[k];
-            for (size_t i = 0; i < area; ++i) {
-                const Cf product = t.image[i] * spectrum[i];
-                sum[i].re += product.re, sum[i].im -= product.im;
+            if (used[pair]) {
+                for (size_t i = 0; i < area; ++i) {
+                    const Cf product = t.image[i] * spectrum[i];
+                    sum[i].re += product.re, sum[i].im -= product.im;
+                }
+            } else {
+                for (size_t i = 0; i < area; ++i) {
+                    const Cf product = t.image[i] * spectrum[i];
+                    sum[i].re = product.re, sum[i].im = -product.im;
+                }
             }
+            used[pair] = 1;
         }
     }
     for (size_t g = 0; g < job.groups->size(); ++g) {

@@ -1,5 +1,6 @@
 #include "detail/slabs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,9 +8,52 @@
 
 namespace focus::detail {
 
-SlabScale::SlabScale(double width_px, double relativeWidth)
-    : width_px_(width_px), relativeWidth_(relativeWidth), knee_px_(width_px / relativeWidth)
+namespace {
+
+/// Far slabs whose edges are tabled: at κ = 1/8 they reach radii of e⁸ times the knee's.
+constexpr int kFarEdges = 64;
+/// Relative distance from an edge within which the logarithm decides: far above its rounding error (~10⁻¹⁵).
+constexpr double kEdgeTolerance = 1e-9;
+
+/// std::lround of u ≥ 0 (half away from zero), without the library call.
+int roundHalfUp(double u)
 {
+    const double whole = std::floor(u);
+    return int(whole) + (u - whole >= 0.5 ? 1 : 0);
+}
+
+}  // namespace
+
+SlabScale::SlabScale(double width_px, double relativeWidth)
+    : width_px_(width_px), relativeWidth_(relativeWidth), knee_px_(width_px / relativeWidth),
+      farFirst_(int(std::lround(position(knee_px_))))
+{
+    for (int i = 0; i < kFarEdges; ++i)
+        farEdges_.push_back(radiusAt(farFirst_ + i + 0.5));
+}
+
+int SlabScale::slab(double radius_px) const
+{
+    const double a = std::abs(radius_px);
+    int k;
+    if (a <= knee_px_)
+        k = roundHalfUp(a / width_px_);
+    else if (a > knee_px_)
+        k = farSlab(a);
+    else
+        return int(std::lround(position(radius_px)));  // NaN, as lround has it
+    return radius_px < 0.0 ? -k : k;
+}
+
+int SlabScale::farSlab(double a) const
+{
+    const auto above = std::upper_bound(farEdges_.begin(), farEdges_.end(), a);
+    const size_t below = size_t(above - farEdges_.begin());
+    const bool nearEdge = (above != farEdges_.end() && *above - a <= kEdgeTolerance * a)
+                          || (below > 0 && a - farEdges_[below - 1] <= kEdgeTolerance * a);
+    if (above == farEdges_.end() || nearEdge)
+        return int(std::lround(position(a)));
+    return farFirst_ + int(below);
 }
 
 double SlabScale::position(double r) const
@@ -25,8 +69,6 @@ double SlabScale::radiusAt(double u) const
     const double r = a <= knee_px_ / width_px_ ? a * width_px_ : knee_px_ * std::exp(a * relativeWidth_ - 1.0);
     return std::copysign(r, u);
 }
-
-int SlabScale::slab(double radius_px) const { return int(std::lround(position(radius_px))); }
 
 DepthCoc::DepthCoc(const Lens& lens, int inputWidth_px, int supersample)
     : supersample_(supersample), unit_mm_(millimetresPer(lens.sceneUnits)),

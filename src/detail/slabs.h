@@ -5,6 +5,7 @@
 #pragma once
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "focus/lens.h"
 
@@ -16,6 +17,8 @@ class SlabScale {
 public:
     SlabScale(double width_px, double relativeWidth);
 
+    /// round(u(r)), half away from zero: the slab of every sample, several times over, so beyond the knee it is
+    /// found among the slabs' edges instead of by a logarithm (which decides only within 10⁻⁹ of an edge).
     int slab(double radius_px) const;
     /// The radii slab k spans: [lowerRadius_px(k), upperRadius_px(k)).
     double lowerRadius_px(int k) const { return radiusAt(k - 0.5); }
@@ -24,8 +27,12 @@ public:
 private:
     double position(double radius_px) const;
     double radiusAt(double position) const;
+    /// slab() of |r| > w/κ.
+    int farSlab(double absRadius_px) const;
 
     double width_px_, relativeWidth_, knee_px_;
+    int farFirst_;                 ///< the slab just beyond the knee
+    std::vector<double> farEdges_;  ///< where slabs farFirst_ + 1, + 2, … begin
 };
 
 /// The signed CoC radius of a depth and back: r(z) = r∞ · (1 − z_f / z) for both CoC models (each is
