@@ -181,32 +181,45 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int re
             content[i] = 1;
         }
     }, parallelItems(nthreads));
-    for (size_t i = 0; i < ring.size(); ++i) {
+    OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {  // the ring's pixels are distinct
         std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
         grid.radius[ring[i]] = radius[i];
         grid.setContent(ring[i], content[i]);
         grid.knownAt[ring[i]] = step;
-    }
+    }, parallelItems(nthreads));
 }
 
-/// The unknown neighbours of the pixels of `ring` that received something, in scan order, marked kQueued.
-std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring)
+/// The unknown neighbours of the pixels of `ring` (in scan order) that received something, in scan order, marked
+/// kQueued. Row by row: each grid row's own such neighbours, found from the ring's pixels in the rows beside it,
+/// so that every row is marked by one task (the rings were the in-fill's serial part).
+std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, int nthreads)
 {
+    if (ring.empty())
+        return {};
+    const size_t W = size_t(grid.window.width());
+    const int lastRow = grid.window.height() - 1;
+    const int r0 = std::max(0, int(ring.front() / W) - 1), r1 = std::min(lastRow, int(ring.back() / W) + 1);
+    std::vector<std::vector<size_t>> rows(size_t(r1 - r0 + 1));
+    OIIO::parallel_for(int64_t(r0), int64_t(r1) + 1, [&](int64_t r64) {
+        const size_t r = size_t(r64);
+        std::vector<size_t>& row = rows[r - size_t(r0)];
+        const auto first = std::lower_bound(ring.begin(), ring.end(), (r == 0 ? 0 : r - 1) * W);
+        const auto end = std::lower_bound(first, ring.end(), (r + 2) * W);
+        for (auto p = first; p != end; ++p) {
+            if (!grid.content(*p))
+                continue;
+            const size_t x = *p % W;
+            for (size_t qx = x == 0 ? 0 : x - 1; qx <= std::min(W - 1, x + 1); ++qx)
+                if (const size_t q = r * W + qx; q != *p && grid.knownAt[q] == kUnknown) {
+                    grid.knownAt[q] = kQueued;
+                    row.push_back(q);
+                }
+        }
+        std::sort(row.begin(), row.end());
+    }, parallelItems(nthreads));
     std::vector<size_t> next;
-    const int W = grid.window.width();
-    for (size_t p : ring) {
-        if (!grid.content(p))
-            continue;
-        const int x = grid.window.xbegin + int(p % size_t(W)), y = grid.window.ybegin + int(p / size_t(W));
-        forNeighbours(grid.window, x, y, [&](int qx, int qy) {
-            const size_t q = grid.index(qx, qy);
-            if (grid.knownAt[q] == kUnknown) {
-                grid.knownAt[q] = kQueued;
-                next.push_back(q);
-            }
-        });
-    }
-    std::sort(next.begin(), next.end());
+    for (const std::vector<size_t>& row : rows)
+        next.insert(next.end(), row.begin(), row.end());
     return next;
 }
 
@@ -275,7 +288,7 @@ long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const
     std::vector<size_t> ring = firstRing(grid, nthreads);
     for (Step step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
-        ring = nextRing(grid, ring);
+        ring = nextRing(grid, ring, nthreads);
     }
     for (size_t p : ring)  // queued for a ring past the last step: unknown after all
         grid.knownAt[p] = kUnknown;
