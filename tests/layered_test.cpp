@@ -177,4 +177,30 @@ TEST(Layered, ThreadsRoiAndSupersampleChangeNoPixel)
     EXPECT_GT(stats.avg[3], 0.95);
 }
 
+TEST(Layered, LongInFillRingsFillAsShortOnes)
+{
+    // A strip in front of a textured background, both alike along x: behind the strip the background slab's
+    // rings are two rows of the frame's width, on the threads in bands of rows at 1600 px, on one thread at 640.
+    // Away from the sides the two frames' pixels agree.
+    const auto strip = [](int width) {
+        const float near = float(focus::test::depthForCocRadius(kLens, -5.0, width, 1));
+        const float far = float(focus::test::depthForCocRadius(kLens, 6.0, width, 1));
+        return flatImage(
+            width, 64, [](int, int y) { return std::array<float, 3>{0.2f + 0.01f * float(y % 7), 0.5f, float(y % 3) / 3.0f}; },
+            [=](int, int y) { return y >= 20 && y < 44 ? near : far; });
+    };
+    focus::DefocusOptions options;
+    options.method = focus::DefocusMethod::Layered;
+    focus::DefocusStats wideStats, narrowStats;
+    options.stats = &wideStats;
+    const OIIO::ImageBuf wide = refocus(strip(1600), options, kLens, {}, 2);
+    options.stats = &narrowStats;
+    const OIIO::ImageBuf narrow = refocus(strip(640), options, kLens, {}, 2);
+    EXPECT_GT(narrowStats.filledFragments, 640 * 8);  // the hidden background, rows deep behind the strip
+    for (int y = 0; y < 64; ++y)
+        for (int x = 200; x < 440; ++x)
+            for (int c = 0; c < 4; ++c)
+                ASSERT_NEAR(wide.getchannel(x, y, 0, c), narrow.getchannel(x, y, 0, c), 1e-5) << x << "," << y << " " << c;
+}
+
 }  // namespace

@@ -29,6 +29,11 @@ constexpr uint8_t kContent = 1, kReceives = 2;
 /// cost grows with its square.
 constexpr int kWidestMean_px = 4;
 
+/// Rings smaller than this are filled and followed on one thread: the threads' start costs more than the work.
+constexpr size_t kSmallRing = 2048;
+/// Bands of rows a ring's next is found in: a few per thread.
+constexpr int kRingBands = 16;
+
 /// One slab over the field's window: per pixel the sum of its fragments' values and their alpha-weighted radius
 /// (what it passes on to the rings), when it became known (kUnknown: not yet), and its flags.
 struct SlabGrid {
@@ -180,46 +185,50 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int re
             radius[i] /= float(withContent);
             content[i] = 1;
         }
-    }, parallelItems(nthreads));
+    }, parallelItems(ring.size() < kSmallRing ? 1 : nthreads));
     OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {  // the ring's pixels are distinct
         std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
         grid.radius[ring[i]] = radius[i];
         grid.setContent(ring[i], content[i]);
         grid.knownAt[ring[i]] = step;
-    }, parallelItems(nthreads));
+    }, parallelItems(ring.size() < kSmallRing ? 1 : nthreads));
 }
 
 /// The unknown neighbours of the pixels of `ring` (in scan order) that received something, in scan order, marked
-/// kQueued. Row by row: each grid row's own such neighbours, found from the ring's pixels in the rows beside it,
-/// so that every row is marked by one task (the rings were the in-fill's serial part).
+/// kQueued. In bands of grid rows shared by the threads, each row's own such neighbours found from the ring's
+/// pixels in the rows beside it, so that every row is marked by one task (the rings were the in-fill's serial
+/// part).
 std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, int nthreads)
 {
     if (ring.empty())
         return {};
     const size_t W = size_t(grid.window.width());
-    const int lastRow = grid.window.height() - 1;
-    const int r0 = std::max(0, int(ring.front() / W) - 1), r1 = std::min(lastRow, int(ring.back() / W) + 1);
-    std::vector<std::vector<size_t>> rows(size_t(r1 - r0 + 1));
-    OIIO::parallel_for(int64_t(r0), int64_t(r1) + 1, [&](int64_t r64) {
-        const size_t r = size_t(r64);
-        std::vector<size_t>& row = rows[r - size_t(r0)];
-        const auto first = std::lower_bound(ring.begin(), ring.end(), (r == 0 ? 0 : r - 1) * W);
-        const auto end = std::lower_bound(first, ring.end(), (r + 2) * W);
-        for (auto p = first; p != end; ++p) {
-            if (!grid.content(*p))
-                continue;
-            const size_t x = *p % W;
-            for (size_t qx = x == 0 ? 0 : x - 1; qx <= std::min(W - 1, x + 1); ++qx)
-                if (const size_t q = r * W + qx; q != *p && grid.knownAt[q] == kUnknown) {
-                    grid.knownAt[q] = kQueued;
-                    row.push_back(q);
-                }
+    const size_t r0 = ring.front() / W == 0 ? 0 : ring.front() / W - 1;
+    const size_t r1 = std::min(size_t(grid.window.height()), ring.back() / W + 2);  // rows [r0, r1)
+    const size_t bands = ring.size() < kSmallRing ? 1 : std::min(r1 - r0, size_t(kRingBands));
+    std::vector<std::vector<size_t>> found(bands);
+    OIIO::parallel_for(size_t(0), bands, [&](size_t b) {
+        std::vector<size_t>& out = found[b];
+        auto first = ring.begin();
+        for (size_t r = r0 + (r1 - r0) * b / bands; r < r0 + (r1 - r0) * (b + 1) / bands; ++r) {
+            const size_t rowBegin = out.size();
+            first = std::lower_bound(first, ring.end(), (r == 0 ? 0 : r - 1) * W);
+            for (auto p = first; p != ring.end() && *p < (r + 2) * W; ++p) {
+                if (!grid.content(*p))
+                    continue;
+                const size_t x = *p % W;
+                for (size_t qx = x == 0 ? 0 : x - 1; qx <= std::min(W - 1, x + 1); ++qx)
+                    if (const size_t q = r * W + qx; q != *p && grid.knownAt[q] == kUnknown) {
+                        grid.knownAt[q] = kQueued;
+                        out.push_back(q);
+                    }
+            }
+            std::sort(out.begin() + std::ptrdiff_t(rowBegin), out.end());
         }
-        std::sort(row.begin(), row.end());
     }, parallelItems(nthreads));
     std::vector<size_t> next;
-    for (const std::vector<size_t>& row : rows)
-        next.insert(next.end(), row.begin(), row.end());
+    for (const std::vector<size_t>& band : found)
+        next.insert(next.end(), band.begin(), band.end());
     return next;
 }
 
