@@ -133,13 +133,17 @@ void flatPixel(const float* pixel, const Layout& layout, const DepthDecoder& dec
         sample[c] = layout.valueOf(c, [&](int i) { return pixel[i]; });
         any = any || (layout.source[size_t(c)] >= 0 && sample[c] != 0.0f);
     }
-    const double alpha = layout.srcAlpha >= 0 ? pixel[size_t(layout.srcAlpha)] : 1.0;
-    const double z = any ? decoder.planar(pixel[size_t(layout.srcZ)], x, y, alpha) : 0.0;
-    if (!any || !usableDepth(z)) {
-        row.skipped += any ? 1 : 0;
+    const auto none = [&]() {
         row.values.resize(first);
         row.counts.push_back(0);
-        return;
+    };
+    if (!any)
+        return none();
+    const double alpha = layout.srcAlpha >= 0 ? pixel[size_t(layout.srcAlpha)] : 1.0;
+    const double z = decoder.planar(pixel[size_t(layout.srcZ)], x, y, alpha);
+    if (!usableDepth(z)) {
+        ++row.skipped;
+        return none();
     }
     sample[layout.zChannel()] = sample[layout.zBackChannel()] = float(z);
     row.counts.push_back(1);

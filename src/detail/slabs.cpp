@@ -15,9 +15,11 @@ constexpr int kFarEdges = 64;
 /// Relative distance from an edge within which the logarithm decides: far above its rounding error (~10⁻¹⁵).
 constexpr double kEdgeTolerance = 1e-9;
 
-/// std::lround of u ≥ 0 (half away from zero), without the library call.
+/// int(std::lround(u)) of u ≥ 0 (half away from zero), without the library call where u fits an int.
 int roundHalfUp(double u)
 {
+    if (!(u < double(std::numeric_limits<int>::max())))
+        return int(std::lround(u));  // a slab width far below a pixel's: as lround has it
     const double whole = std::floor(u);
     return int(whole) + (u - whole >= 0.5 ? 1 : 0);
 }
