@@ -72,6 +72,15 @@ public:
 private:
     /// The pixel's sample when it holds exactly one, opaque; {nullptr} otherwise.
     Neighbour opaqueSample(int x, int y) const;
+    /// f(n) for each opaque 8-neighbour n of (x, y), in scan order.
+    template <class F>
+    void forOpaqueNeighbours(int x, int y, F&& f) const
+    {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+                if (const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0}; n.values)
+                    f(n);
+    }
     /// Whether an opaque 8-neighbour of (x, y) lies a step (kStepSlabs) beyond `slab`: most pixels have none,
     /// and are known to keep their samples before any mean is taken.
     bool hasFartherNeighbour(int x, int y, int slab) const;
@@ -164,12 +173,10 @@ bool EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& sc
         return false;
     Side &same = scratch.same, &farther = scratch.farther;
     same.reset(channels_), farther.reset(channels_);
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0};
-            if (n.values && n.slab > centre.slab - kStepSlabs)
-                accumulate(n.slab >= centre.slab + kStepSlabs ? farther : same, n);
-        }
+    forOpaqueNeighbours(x, y, [&](const Neighbour& n) {
+        if (n.slab > centre.slab - kStepSlabs)
+            accumulate(n.slab >= centre.slab + kStepSlabs ? farther : same, n);
+    });
     // Renderers give an edge pixel the nearest depth (a min filter, as ours) or the centre ray's: a pixel with
     // the far depth is taken as far, so only a pixel nearer than some neighbours is taken as mixed.
     if (!same.count)
@@ -186,13 +193,9 @@ bool EdgeSplitter::split(int x, int y, std::vector<float>& out, SplitScratch& sc
 
 bool EdgeSplitter::hasFartherNeighbour(int x, int y, int slab) const
 {
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const Neighbour n = (dx || dy) ? opaqueSample(x + dx, y + dy) : Neighbour{nullptr, 0};
-            if (n.values && n.slab >= slab + kStepSlabs)
-                return true;
-        }
-    return false;
+    bool farther = false;
+    forOpaqueNeighbours(x, y, [&](const Neighbour& n) { farther = farther || n.slab >= slab + kStepSlabs; });
+    return farther;
 }
 
 }  // namespace

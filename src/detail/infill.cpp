@@ -158,6 +158,7 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
 void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int reach, int nthreads)
 {
     const int C = grid.channels, W = grid.window.width();
+    const int threads = ring.size() < kSmallRing ? 1 : nthreads;
     std::vector<float> values(ring.size() * size_t(C), 0.0f), radius(ring.size(), 0.0f);
     std::vector<uint8_t> content(ring.size(), 0);
     // Each pixel of the ring reads only pixels known before this step and writes its own entry: any order.
@@ -185,13 +186,13 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int re
             radius[i] /= float(withContent);
             content[i] = 1;
         }
-    }, parallelItems(ring.size() < kSmallRing ? 1 : nthreads));
+    }, parallelItems(threads));
     OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {  // the ring's pixels are distinct
         std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
         grid.radius[ring[i]] = radius[i];
         grid.setContent(ring[i], content[i]);
         grid.knownAt[ring[i]] = step;
-    }, parallelItems(ring.size() < kSmallRing ? 1 : nthreads));
+    }, parallelItems(threads));
 }
 
 /// The unknown neighbours of the pixels of `ring` (in scan order) that received something, in scan order, marked
