@@ -142,7 +142,7 @@ bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens&
     job.out = detail::outputPixels(dst, job.region, field.values, staging);
     detail::scatter(job);
     detail::passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel),
-                                    coc.depthChannel, job.out);
+                                    coc.depthChannel, job.out, nthreads);
     if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))
         return false;
     if (options.stats) {

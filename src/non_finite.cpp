@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <type_traits>
 #include <vector>
 
 #include <OpenImageIO/deepdata.h>
+#include <OpenImageIO/parallel.h>
 
 #include "focus/defocus.h"
 
@@ -41,14 +43,14 @@ struct DeepSample {
     void set(int c, float v) const { deep->set_deep_value(pixel, c, sample, v); }
 };
 
-/// visit(sample) for every sample of `image` (flat: every pixel; its pixels must be local contiguous float).
-/// Buf is ImageBuf or const ImageBuf, so one walk serves reading and fixing.
+/// visit(sample) for every sample of pixels [begin, end) of `image` (flat: each pixel; its pixels must be local
+/// contiguous float). Buf is ImageBuf or const ImageBuf, so one walk serves reading and fixing.
 template <class Buf, class Visit>
-void forEachSample(Buf& image, Visit&& visit)
+void forEachSample(Buf& image, int64_t begin, int64_t end, Visit&& visit)
 {
     if (image.deep()) {
         auto* deep = image.deepdata();
-        for (int64_t p = 0; p < deep->pixels(); ++p)
+        for (int64_t p = begin; p < end; ++p)
             for (int s = 0; s < deep->samples(p); ++s)
                 visit(DeepSample<std::remove_pointer_t<decltype(deep)>>{deep, p, s});
         return;
@@ -56,8 +58,13 @@ void forEachSample(Buf& image, Visit&& visit)
     using Value = std::conditional_t<std::is_const_v<Buf>, const float, float>;
     Value* values = static_cast<Value*>(image.localpixels());
     const size_t channels = size_t(image.nchannels());
-    for (size_t i = 0, n = size_t(image.spec().image_pixels()); i < n; ++i)
-        visit(FlatSample<Value>{values + i * channels});
+    for (int64_t i = begin; i < end; ++i)
+        visit(FlatSample<Value>{values + size_t(i) * channels});
+}
+
+int64_t pixelCount(const OIIO::ImageBuf& image)
+{
+    return image.deep() ? image.deepdata()->pixels() : int64_t(image.spec().image_pixels());
 }
 
 bool isLocalFloat(const OIIO::ImageBuf& image)
@@ -82,6 +89,17 @@ std::vector<int> spreadChannels(const OIIO::ImageSpec& spec, int depthChannel)
 struct Survey {
     long long nonFinite = 0;
     std::vector<float> lo, hi;  ///< per entry of the spread channels; lo > hi when a channel has no finite value
+
+    explicit Survey(size_t channels)
+        : lo(channels, std::numeric_limits<float>::infinity()), hi(channels, -std::numeric_limits<float>::infinity())
+    {
+    }
+    void merge(const Survey& o)
+    {
+        nonFinite += o.nonFinite;
+        for (size_t k = 0; k < lo.size(); ++k)
+            lo[k] = std::min(lo[k], o.lo[k]), hi[k] = std::max(hi[k], o.hi[k]);
+    }
 };
 
 template <class Sample>
@@ -133,22 +151,28 @@ std::vector<int> depthChannels(const OIIO::ImageSpec& spec, int depthChannel)
 
 }  // namespace
 
-long long fixNonFinite(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, int depthChannel, NonFinitePolicy policy)
+long long fixNonFinite(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, int depthChannel, NonFinitePolicy policy,
+                       int nthreads)
 {
     if (!src.deep() && depthChannel < 0)
         return 0;
     const std::vector<int> channels = spreadChannels(src.spec(), src.deep() ? -1 : depthChannel);
     OIIO::ImageBuf floatCopy;
     const OIIO::ImageBuf& in = isLocalFloat(src) ? src : (floatCopy = src.copy(OIIO::TypeFloat));
-    Survey s;
-    s.lo.assign(channels.size(), std::numeric_limits<float>::infinity());
-    s.hi.assign(channels.size(), -std::numeric_limits<float>::infinity());
-    forEachSample(in, [&](const auto& sample) { survey(sample, channels, s); });
+    // Read in parallel chunks, each surveyed apart and merged: every input is read whole, and most have nothing to fix.
+    Survey s(channels.size());
+    std::mutex merging;
+    OIIO::parallel_for_chunked(0, pixelCount(in), 0, [&](int64_t begin, int64_t end) {
+        Survey chunk(channels.size());
+        forEachSample(in, begin, end, [&](const auto& sample) { survey(sample, channels, chunk); });
+        const std::lock_guard<std::mutex> lock(merging);
+        s.merge(chunk);
+    }, OIIO::paropt(nthreads));
     if (s.nonFinite == 0)
         return 0;
     OIIO::ImageBuf fixed = floatCopy.initialized() ? std::move(floatCopy) : src.copy(OIIO::TypeFloat);
     const std::vector<int> depth = depthChannels(src.spec(), depthChannel);
-    forEachSample(fixed, [&](const auto& sample) { fix(sample, channels, s, depth, policy); });
+    forEachSample(fixed, 0, pixelCount(fixed), [&](const auto& sample) { fix(sample, channels, s, depth, policy); });
     dst = std::move(fixed);
     return s.nonFinite;
 }

@@ -144,6 +144,8 @@ const PsfTable& PsfBank::table(int level, int phaseX, int phaseY) const
 
 int PsfBank::subpixelPhases() const { return impl_->phases; }
 
+TableInterpolation PsfBank::interpolation() const { return impl_->interpolation; }
+
 const Psf& PsfBank::psf() const { return *impl_->psf; }
 
 double PsfBank::measuredNeighbourDifference() const { return impl_->measuredNeighbourDifference; }

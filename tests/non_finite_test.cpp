@@ -68,6 +68,24 @@ TEST(NonFinite, DropMakesTheDepthUnusable)
     EXPECT_TRUE(std::isnan(src.getchannel(1, 0, 0, 0)));  // src is untouched
 }
 
+TEST(NonFinite, ClampFindsTheRangeAcrossTheSurveysChunks)
+{
+    // 512×512: surveyed in several chunks on two threads; the extremes lie at the two ends of the frame.
+    OIIO::ImageBuf src = focus::test::makeImage(512, 512, {"R", "A", "id", "Z"}), dst;
+    const float pixel[] = {1.0f, 1.0f, 7.0f, 5.0f};
+    OIIO::ImageBufAlgo::fill(src, pixel);
+    const auto setR = [&](int x, int y, float r) {
+        const float p[] = {r, 1.0f, 7.0f, 5.0f};
+        src.setpixel(x, y, p);
+    };
+    setR(0, 0, -3.0f), setR(511, 511, 9.0f), setR(5, 0, kInf), setR(506, 511, -kInf);
+    for (int nthreads : {1, 2}) {
+        EXPECT_EQ(focus::fixNonFinite(dst, src, 3, focus::NonFinitePolicy::Clamp, nthreads), 2);
+        EXPECT_EQ(dst.getchannel(5, 0, 0, 0), 9.0f) << nthreads << " threads";
+        EXPECT_EQ(dst.getchannel(506, 511, 0, 0), -3.0f) << nthreads << " threads";
+    }
+}
+
 TEST(NonFinite, ClampUsesTheChannelsFiniteRange)
 {
     OIIO::ImageBuf src = rampImage(), dst;

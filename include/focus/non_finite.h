@@ -21,7 +21,8 @@ std::optional<NonFinitePolicy> parseNonFinitePolicy(const std::string& name);
 /// but depth — channel `depthChannel` of a flat image, Z and ZBack of a deep one — and the isDataChannel()
 /// ones. Returns how many; when there are any, dst ← src (flat: in float) with them handled by `policy`, else
 /// dst is left as it was. A flat src without a depth channel (depthChannel < 0) is left for defocus() to
-/// refuse: 0.
-long long fixNonFinite(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, int depthChannel, NonFinitePolicy policy);
+/// refuse: 0. The survey runs on nthreads threads (0: all).
+long long fixNonFinite(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, int depthChannel, NonFinitePolicy policy,
+                       int nthreads = 0);
 
 }  // namespace focus

@@ -64,6 +64,7 @@ public:
     double levelRadius_px(int level) const;
     const PsfTable& table(int level, int phaseX = 0, int phaseY = 0) const;
     int subpixelPhases() const;
+    TableInterpolation interpolation() const;
     const Psf& psf() const;
 
     /// Largest L1 distance between neighbouring levels, measured while building (with `served`, between the

@@ -226,7 +226,8 @@ const OIIO::ImageBuf* withFiniteColour(focus::Session& s, const focus::Modifiers
         s.fail("--defocus: nonfinite=" + m.get("nonfinite") + " is not drop or clamp");
         return nullptr;
     }
-    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), *policy);
+    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), *policy,
+                                 s.nthreads);
     return *count > 0 ? &fixed : &in;
 }
 

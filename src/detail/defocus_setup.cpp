@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "detail/channel_groups.h"
+#include "detail/parallel.h"
 
 namespace focus::detail {
 
@@ -123,10 +124,11 @@ OIIO::ROI outputRegion(const OIIO::ROI& roi, const OIIO::ROI& window, const OIIO
 }
 
 void passThroughDataChannels(const SampleField& field, const OIIO::ROI& region, const std::vector<int>& channels,
-                             int depthChannel, const OutputPixels& out)
+                             int depthChannel, const OutputPixels& out, int nthreads)
 {
     const int s = field.supersample;
-    for (int y = region.ybegin; y < region.yend; ++y)
+    OIIO::parallel_for(int64_t(region.ybegin), int64_t(region.yend), [&](int64_t row) {
+        const int y = int(row);
         for (int x = region.xbegin; x < region.xend; ++x) {
             const int ix = x * s + (s - 1) / 2, iy = y * s + (s - 1) / 2;
             const bool inside = field.window.contains(ix, iy);
@@ -136,6 +138,7 @@ void passThroughDataChannels(const SampleField& field, const OIIO::ROI& region, 
                            : c == depthChannel ? std::numeric_limits<float>::infinity()
                                                : 0.0f;
         }
+    }, parallelItems(nthreads));
 }
 
 void recordBankStats(const Banks& banks, DefocusStats& stats)

@@ -53,7 +53,7 @@ OIIO::ROI outputRegion(const OIIO::ROI& roi, const OIIO::ROI& window, const OIIO
 /// Data channels of each output pixel of `region` from the input sample nearest its centre
 /// (input x = s·j + (s − 1)/2); pixels whose sample lies outside the field get 0, and +inf for depth.
 void passThroughDataChannels(const SampleField& field, const OIIO::ROI& region, const std::vector<int>& channels,
-                             int depthChannel, const OutputPixels& out);
+                             int depthChannel, const OutputPixels& out, int nthreads);
 
 /// The bank figures of `stats`.
 void recordBankStats(const Banks& banks, DefocusStats& stats);

@@ -212,10 +212,11 @@ long long splitMixedEdges(OIIO::ImageBuf& samples, const DepthCoc& coc, const Sl
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
         const size_t r = size_t(y - roi.ybegin);
         SplitScratch scratch;
+        std::vector<float> row;  // splitRows[r]'s header shares a cache line with rows other threads grow
         for (int x = roi.xbegin; x < roi.xend; ++x)
             if (!region.defined() || region.contains(x, int(y)))
-                isSplit[r * size_t(roi.width()) + size_t(x - roi.xbegin)] =
-                    splitter.split(x, int(y), splitRows[r], scratch);
+                isSplit[r * size_t(roi.width()) + size_t(x - roi.xbegin)] = splitter.split(x, int(y), row, scratch);
+        splitRows[r] = std::move(row);
     }, parallelItems(nthreads));
     const long long split = std::count(isSplit.begin(), isSplit.end(), char(1));
     if (split == 0)

@@ -142,13 +142,14 @@ std::vector<KernelUse> measureUses(const LayerJob& job, const KernelIndex& index
     std::vector<KernelUse> bandBounds(static_cast<size_t>(bands));
     OIIO::parallel_for(int64_t(0), int64_t(bands), [&](int64_t b) {
         std::vector<KernelUse> uses(size_t(index.size()));
+        KernelUse bounds;  // bandBounds[b] shares a cache line with its neighbours, which other threads write
         for (const FragmentRows* part : slab.parts()) {
             if (part->size() == 0)
                 continue;
             for (int row = int(b) * kRowsPerBand; row < std::min(rows, int(b + 1) * kRowsPerBand); ++row)
                 for (uint32_t i = part->rowStart[size_t(row)]; i < part->rowStart[size_t(row) + 1]; ++i) {
                     const int ix = part->x[i], iy = f.window.ybegin + row;
-                    bandBounds[size_t(b)].add(floorDiv(ix, s), floorDiv(iy, s));
+                    bounds.add(floorDiv(ix, s), floorDiv(iy, s));
                     forEachLevel(*part, job.groups->size(), i, [&](size_t g, int level, float) {
                         uses[size_t(index.key(g, level, ix, iy, part->inFront[i] != 0))].add(floorDiv(ix, s),
                                                                                            floorDiv(iy, s));
@@ -156,6 +157,7 @@ std::vector<KernelUse> measureUses(const LayerJob& job, const KernelIndex& index
                 }
         }
         bandUses[size_t(b)] = std::move(uses);
+        bandBounds[size_t(b)] = bounds;
     }, parallelItems(job.nthreads));
     std::vector<KernelUse> uses(size_t(index.size()));
     for (int b = 0; b < bands; ++b) {

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "detail/parallel.h"
+#include "detail/private_vector.h"
 
 namespace focus::detail {
 
@@ -63,9 +64,9 @@ bool inFocus(const FragmentSettings& settings, double depth)
 
 /// One pixel's working arrays, kept between pixels.
 struct PixelScratch {
-    std::vector<double> depth, radius;
-    std::vector<int> slabOf;
-    std::vector<float> transmittance, values;
+    PrivateVector<double> depth, radius;
+    PrivateVector<int> slabOf;
+    PrivateVector<float> transmittance, values;
 };
 
 /// Hands `sink` the fragments of one pixel's samples, each weighted by the transmittance of the samples before
@@ -183,7 +184,7 @@ struct CensusSink {
 /// range of records.
 struct WriteSink {
     FragmentField& field;
-    std::vector<uint32_t>& next;  ///< per slab
+    PrivateVector<uint32_t>& next;  ///< per slab
     int x;
     uint32_t record;
 
@@ -287,7 +288,7 @@ void FragmentField::releaseRecords()
 {
     // Swapped with empty vectors: `v = {}` would only clear them and keep their storage.
     std::vector<uint32_t>().swap(unknownStart);
-    std::vector<UnknownSlabs>().swap(unknownSlabs);
+    decltype(unknownSlabs)().swap(unknownSlabs);
     std::vector<int32_t>().swap(hiddenBehind);
 }
 
@@ -338,7 +339,7 @@ bool buildFragments(const SampleBands& bands, const FragmentSettings& settings, 
         return true;
     const size_t rowOffset = size_t(field.samplesWindow.ybegin - field.window.ybegin);
     const auto write = [&](const OIIO::ImageBuf& samples, int ybegin, int yend) {
-        std::vector<uint32_t> next(field.slabs.size());
+        PrivateVector<uint32_t> next(field.slabs.size());
         PixelScratch scratch;
         int row = INT_MIN;
         forEachBandPixel(samples, ybegin, yend, settings, [&](int y, int x, const OIIO::DeepData& deep, int64_t p) {

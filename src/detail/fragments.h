@@ -15,6 +15,7 @@
 #include "detail/sample_bands.h"
 #include "detail/scatter.h"
 #include "detail/slabs.h"
+#include "detail/uninitialised_vector.h"
 
 namespace focus::detail {
 
@@ -24,15 +25,16 @@ constexpr float kOpaqueAlpha = 1.0f - 1e-5f;
 /// Fragments row by row over the field's window, in increasing x within a row.
 struct FragmentRows {
     std::vector<uint32_t> rowStart;   ///< window rows + 1 offsets into the arrays below (empty: no fragments)
-    std::vector<int32_t> x;
-    std::vector<float> radius_px;     ///< signed CoC radius, output pixels; released once the levels are assigned
-    std::vector<float> values;        ///< FragmentField::channels per fragment
+    // Sized first, then written in parallel: uninitialised until written (uninitialised_vector.h).
+    UninitialisedVector<int32_t> x;
+    UninitialisedVector<float> radius_px;  ///< signed CoC radius, output pixels; released once the levels are assigned
+    UninitialisedVector<float> values;     ///< FragmentField::channels per fragment
     /// Assigned once the banks exist (assignFragmentLevels): per fragment, per channel group, its table's level
     /// and, with linear interpolation only, the next level's weight; per fragment whether it lies in front of
     /// focus (negative radius).
-    std::vector<int32_t> levels;
-    std::vector<float> upperWeights;
-    std::vector<uint8_t> inFront;
+    UninitialisedVector<int32_t> levels;
+    UninitialisedVector<float> upperWeights;
+    UninitialisedVector<uint8_t> inFront;
 
     size_t size() const { return x.size(); }
     /// Fragment i's level in group g of `groups`.
@@ -90,7 +92,7 @@ struct FragmentField {
     /// back, and the slab from which on less than kMostlySeen of it is uncovered in front (INT32_MAX: none).
     /// What the in-fill asks; released after it (releaseRecords).
     std::vector<uint32_t> unknownStart;
-    std::vector<UnknownSlabs> unknownSlabs;
+    UninitialisedVector<UnknownSlabs> unknownSlabs;
     std::vector<int32_t> hiddenBehind;
     long long fragments = 0, fills = 0;
 

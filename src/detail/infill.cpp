@@ -134,6 +134,7 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
     std::vector<std::vector<size_t>> rows(static_cast<size_t>(grid.window.height()));
     OIIO::parallel_for(int64_t(grid.window.ybegin), int64_t(grid.window.yend), [&](int64_t y64) {
         const int y = int(y64);
+        std::vector<size_t> row;  // as nextRing's bands
         for (int x = grid.window.xbegin; x < grid.window.xend; ++x) {
             if (grid.knownAt[grid.index(x, y)] != kUnknown)
                 continue;
@@ -143,8 +144,9 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
                 touches |= grid.knownAt[q] == 0 && grid.content(q);
             });
             if (touches)
-                rows[size_t(y - grid.window.ybegin)].push_back(grid.index(x, y));
+                row.push_back(grid.index(x, y));
         }
+        rows[size_t(y - grid.window.ybegin)] = std::move(row);
     }, parallelItems(nthreads));
     std::vector<size_t> ring;
     for (const std::vector<size_t>& row : rows)
@@ -209,7 +211,7 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, in
     const size_t bands = ring.size() < kSmallRing ? 1 : std::min(r1 - r0, size_t(kRingBands));
     std::vector<std::vector<size_t>> found(bands);
     OIIO::parallel_for(size_t(0), bands, [&](size_t b) {
-        std::vector<size_t>& out = found[b];
+        std::vector<size_t> out;  // found[b]'s header shares a line with its neighbours', which other threads grow
         auto first = ring.begin();
         for (size_t r = r0 + (r1 - r0) * b / bands; r < r0 + (r1 - r0) * (b + 1) / bands; ++r) {
             const size_t rowBegin = out.size();
@@ -226,6 +228,7 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, in
             }
             std::sort(out.begin() + std::ptrdiff_t(rowBegin), out.end());
         }
+        found[b] = std::move(out);
     }, parallelItems(nthreads));
     std::vector<size_t> next;
     for (const std::vector<size_t>& band : found)

@@ -6,62 +6,104 @@
 #include <cmath>
 
 #include "detail/parallel.h"
+#include "detail/private_vector.h"
 #include "detail/sample_levels.h"
 
 namespace focus::detail {
 
 namespace {
 
-/// One part's levels (see assignFragmentLevels), its radii released after; `highest` ← per group the highest
+/// At most kStretch fragments of one part of one slab: the items of the loops over every fragment, which a loop
+/// over slabs would leave to one thread (a slab's share is as uneven as the scene's depths: one may hold nearly all).
+struct FragmentStretch {
+    size_t slab;
+    size_t part;  ///< index into SlabFragments::parts()
+    size_t begin, end;
+};
+
+constexpr size_t kStretch = size_t(1) << 16;
+
+std::vector<FragmentStretch> fragmentStretches(const FragmentField& field)
+{
+    std::vector<FragmentStretch> stretches;
+    for (size_t s = 0; s < field.slabs.size(); ++s)
+        for (size_t k = 0; k < 2; ++k) {
+            const size_t n = field.slabs[s].parts()[k]->size();
+            for (size_t begin = 0; begin < n; begin += kStretch)
+                stretches.push_back({s, k, begin, std::min(n, begin + kStretch)});
+        }
+    return stretches;
+}
+
+/// The levels of fragments [begin, end) of `part` (its arrays already sized); `highest` ← per group the highest
 /// level used.
-void assignLevels(FragmentRows& part, const std::vector<ChannelGroup>& groups, std::vector<int>& highest)
+std::vector<int> assignStretch(FragmentRows& part, const std::vector<ChannelGroup>& groups, size_t begin, size_t end)
 {
     const size_t G = groups.size();
-    part.levels.resize(part.size() * G);
-    part.upperWeights.assign(part.size() * G, 0.0f);
-    part.inFront.resize(part.size());
-    bool interpolated = false;
-    for (size_t f = 0; f < part.size(); ++f) {
+    PrivateVector<int> highest(G, 0);
+    for (size_t f = begin; f < end; ++f) {
         part.inFront[f] = part.radius_px[f] < 0.0f;
         for (size_t g = 0; g < G; ++g) {
             const PsfBank::Location at = groups[g].bank->locate(std::abs(part.radius_px[f]));
             part.levels[f * G + g] = at.level;
-            part.upperWeights[f * G + g] = at.upperWeight;
-            interpolated = interpolated || at.upperWeight > 0.0f;
+            if (!part.upperWeights.empty())
+                part.upperWeights[f * G + g] = at.upperWeight;
             highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
         }
     }
-    // What the spread needs of the radii is in the levels now; nearest-level lookups have no weights.
-    std::vector<float>().swap(part.radius_px);
-    if (!interpolated)
-        std::vector<float>().swap(part.upperWeights);
+    return std::vector<int>(highest.begin(), highest.end());
 }
 
 }  // namespace
 
 CocRadiusSet fragmentRadii(const FragmentField& field, double maxRadius_px, int nthreads)
 {
-    return gatherCocRadii(0, int64_t(field.slabs.size()), maxRadius_px, nthreads,
+    const std::vector<FragmentStretch> stretches = fragmentStretches(field);
+    return gatherCocRadii(0, int64_t(stretches.size()), maxRadius_px, nthreads,
                           [&](int64_t first, int64_t last, CocRadiusSet& radii) {
-                              for (int64_t i = first; i < last; ++i)
-                                  for (const FragmentRows* part : field.slabs[size_t(i)].parts())
-                                      for (float r : part->radius_px)
-                                          radii.insert(r);
+                              for (int64_t i = first; i < last; ++i) {
+                                  const FragmentStretch& st = stretches[size_t(i)];
+                                  const auto& r = field.slabs[st.slab].parts()[st.part]->radius_px;
+                                  for (size_t f = st.begin; f < st.end; ++f)
+                                      radii.insert(r[f]);
+                              }
                           });
 }
 
 void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>& groups, int nthreads)
 {
     const size_t G = groups.size();
+    // Nearest-level lookups have no weights.
+    const bool weighted = std::any_of(groups.begin(), groups.end(), [](const ChannelGroup& g) {
+        return g.bank->interpolation() == TableInterpolation::Linear;
+    });
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
-        SlabFragments& slab = field.slabs[size_t(i)];
-        std::vector<int> highest(G, 0);
-        for (FragmentRows* part : slab.parts())
-            assignLevels(*part, groups, highest);
-        slab.maxTableRadius = 0;
-        for (size_t g = 0; g < G; ++g)
-            slab.maxTableRadius = std::max(slab.maxTableRadius, largestTableRadius(*groups[g].bank, highest[g]));
+        for (FragmentRows* part : field.slabs[size_t(i)].parts()) {
+            part->levels.resize(part->size() * G);
+            part->upperWeights.resize(weighted ? part->size() * G : 0);
+            part->inFront.resize(part->size());
+        }
     }, parallelItems(nthreads));
+    const std::vector<FragmentStretch> stretches = fragmentStretches(field);
+    std::vector<std::vector<int>> highest(stretches.size());
+    forEachBalanced(int64_t(stretches.size()), nthreads, [&](int64_t i) {
+        const FragmentStretch& st = stretches[size_t(i)];
+        highest[size_t(i)] = assignStretch(*field.slabs[st.slab].parts()[st.part], groups, st.begin, st.end);
+    });
+    std::vector<std::vector<int>> slabHighest(field.slabs.size(), std::vector<int>(G, 0));
+    for (size_t i = 0; i < stretches.size(); ++i)
+        for (size_t g = 0; g < G; ++g)
+            slabHighest[stretches[i].slab][g] = std::max(slabHighest[stretches[i].slab][g], highest[i][g]);
+    for (size_t s = 0; s < field.slabs.size(); ++s) {
+        field.slabs[s].maxTableRadius = 0;
+        for (size_t g = 0; g < G; ++g)
+            field.slabs[s].maxTableRadius =
+                std::max(field.slabs[s].maxTableRadius, largestTableRadius(*groups[g].bank, slabHighest[s][g]));
+    }
+    // What the spread needs of the radii is in the levels now.
+    for (SlabFragments& slab : field.slabs)
+        for (FragmentRows* part : slab.parts())
+            decltype(part->radius_px)().swap(part->radius_px);
 }
 
 std::vector<int> planesOfChannels(const std::vector<ChannelGroup>& groups, const GroupLayout& layout, int channels)
@@ -80,7 +122,7 @@ void spreadSlab(const LayerJob& job, const GroupLayout& layout, const SlabFragme
 {
     const int C = job.field->channels.count();
     const size_t G = job.groups->size();
-    std::vector<float> scales(layout.widestGroup + 1);
+    PrivateVector<float> scales(layout.widestGroup + 1);
     for (const FragmentRows* part : slab.parts())
         forEachFragmentNear(*job.field, *part, band, slab.maxTableRadius, [&](uint32_t i, int ix, int iy) {
             const float* values = &part->values[size_t(i) * size_t(C)];
@@ -138,7 +180,7 @@ void overLayer(const FragmentChannels& ch, const std::vector<int>& plane, const 
                const RunningComposite& running)
 {
     const int C = ch.count();
-    std::vector<float> l(static_cast<size_t>(C));
+    PrivateVector<float> l(static_cast<size_t>(C));
     for (int y = layer.y0; y < layer.y1; ++y)
         for (int x = layer.x0; x < layer.x1; ++x) {
             for (int c = 0; c < C; ++c)

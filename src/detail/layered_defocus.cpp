@@ -85,13 +85,13 @@ void recordLayeredStats(const FragmentField& field, const Banks& banks, const Ba
 
 /// Data channels of a flat src, from the pinhole samples, as eq. 22 carries them.
 bool passThroughFlatData(const OIIO::ImageBuf& src, const DefocusOptions& options, const OIIO::ROI& region,
-                         const OutputPixels& out, std::string* error)
+                         const OutputPixels& out, int nthreads, std::string* error)
 {
     SampleField field;
     const int depthChannel = findDepthChannel(src.spec(), options.depthChannel, error);
     if (depthChannel < 0 || !readSamples(src, options.supersample, field, error))
         return false;
-    passThroughDataChannels(field, region, dataChannels(src.spec(), depthChannel), depthChannel, out);
+    passThroughDataChannels(field, region, dataChannels(src.spec(), depthChannel), depthChannel, out, nthreads);
     return true;
 }
 
@@ -176,7 +176,7 @@ public:
             stats_.fftKernels = compositeLayersFft(job, options_.fftMergedLevels);
         else
             compositeLayers(job);
-        if (!src_.deep() && !passThroughFlatData(src_, options_, job.region, job.out, &error))
+        if (!src_.deep() && !passThroughFlatData(src_, options_, job.region, job.out, nthreads_, &error))
             return false;
         if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))
             return false;

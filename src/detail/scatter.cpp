@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "detail/parallel.h"
+#include "detail/private_vector.h"
 
 namespace focus::detail {
 
@@ -116,7 +117,7 @@ void accumulateBand(const ScatterJob& job, const GroupLayout& layout, Band& band
     const int iy1 = std::min(f.window.yend, (band.y1 + reach) * s);
     const int ix0 = std::max(f.window.xbegin, (band.x0 - reach) * s);
     const int ix1 = std::min(f.window.xend, (band.x1 + reach) * s);
-    std::vector<float> scales(layout.widestGroup + 1);
+    PrivateVector<float> scales(layout.widestGroup + 1);
     for (int iy = iy0; iy < iy1; ++iy)
         for (int ix = ix0; ix < ix1; ++ix) {
             const size_t sample = f.sampleIndex(ix, iy);
