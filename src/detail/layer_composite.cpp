@@ -77,13 +77,12 @@ void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>&
     const bool weighted = std::any_of(groups.begin(), groups.end(), [](const ChannelGroup& g) {
         return g.bank->interpolation() == TableInterpolation::Linear;
     });
-    OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
-        for (FragmentRows* part : field.slabs[size_t(i)].parts()) {
+    for (SlabFragments& slab : field.slabs)
+        for (FragmentRows* part : slab.parts()) {  // uninitialised: the stretches touch them first
             part->levels.resize(part->size() * G);
             part->upperWeights.resize(weighted ? part->size() * G : 0);
             part->inFront.resize(part->size());
         }
-    }, parallelItems(nthreads));
     const std::vector<FragmentStretch> stretches = fragmentStretches(field);
     std::vector<std::vector<int>> highest(stretches.size());
     forEachBalanced(int64_t(stretches.size()), nthreads, [&](int64_t i) {
