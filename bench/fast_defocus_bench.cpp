@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -35,6 +36,7 @@ namespace {
 constexpr int kWidth = 1920, kHeight = 1080;
 constexpr double kCocDiameters_px[] = {4.0, 16.0, 64.0, 128.0};
 constexpr double kThreadCocDiameters_px[] = {4.0, 64.0, 128.0};
+constexpr int kThreadRounds = 5;
 constexpr focus::PsfKind kPsfs[] = {focus::PsfKind::Disc, focus::PsfKind::Blades, focus::PsfKind::Lommel};
 
 /// The flat frame as deep samples: the surface, a veil at 1.3 m (alpha 0.2, stripes) over all of it and a
@@ -204,8 +206,9 @@ void run(benchmark::State& state, Case c)
 
 /// Per input the scatter first (the fft runs' reference), then fft; at the largest circles of the flat disc
 /// frame also fft with other merged levels. Then the flat frame's fft at 4 and 128 px twice more, side by side,
-/// and last the flat disc frame on one and two threads at 4, 64 and 128 px in three interleaved rounds: the
-/// ratios keep the fastest of three, since this machine's speed drifts from minute to minute and a ratio of two
+/// and last the flat disc frame on one and two threads at 4, 64 and 128 px in kThreadRounds interleaved rounds:
+/// the aperture ratios keep the fastest of three, the thread ratios also the median of the rounds' own, since
+/// this machine's speed drifts from minute to minute (by ±40 % between runs seconds apart) and a ratio of two
 /// single runs minutes apart says more about the drift than about the aperture or the threads.
 void registerCases()
 {
@@ -225,8 +228,8 @@ void registerCases()
             for (double d : {4.0, 128.0})
                 cases.push_back({false, psf, d, focus::DefocusMethod::Fft, 0, -1, true});
     for (double d : kThreadCocDiameters_px)
-        for (int round = 0; round < 3; ++round)
-            for (int threads : {1, 2})
+        for (int round = 0; round < kThreadRounds; ++round)  // 1 then 2 threads, then 2 then 1: drift cancels
+            for (int threads : round % 2 ? std::vector<int>{2, 1} : std::vector<int>{1, 2})
                 cases.push_back({false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, threads});
     for (const Case& c : cases)
         benchmark::RegisterBenchmark(c.name().c_str(), run, c)
@@ -254,6 +257,23 @@ const Result* find(bool deep, focus::PsfKind psf, double d, focus::DefocusMethod
             && (!fastest || r.seconds < fastest->seconds))
             fastest = &r;
     return fastest;
+}
+
+/// The median over the thread rounds of one thread's time over two threads' in the same round: the two runs of
+/// a round are seconds apart, so the machine's drift between rounds leaves it alone.
+double medianThreadRatio(double d)
+{
+    std::vector<double> one, two;
+    for (const Result& r : results)
+        if (!r.c.deep && r.c.psf == focus::PsfKind::Disc && r.c.diameter_px == d && r.c.threads > 0 && r.seconds > 0.0)
+            (r.c.threads == 1 ? one : two).push_back(r.seconds);
+    std::vector<double> ratios;
+    for (size_t i = 0; i < std::min(one.size(), two.size()); ++i)
+        ratios.push_back(one[i] / two[i]);
+    if (ratios.empty())
+        return 0.0;
+    std::sort(ratios.begin(), ratios.end());
+    return ratios[ratios.size() / 2];
 }
 
 void printSummary()
@@ -296,8 +316,10 @@ void printSummary()
         const Result* one = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 1);
         const Result* two = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 2);
         if (one && two)
-            std::printf("fft flat disc CoC %.0f px, fastest of 3 rounds: 1 thread %.0f ms, 2 threads %.0f ms: %.2fx\n", d,
-                        one->seconds * 1e3, two->seconds * 1e3, one->seconds / two->seconds);
+            std::printf("fft flat disc CoC %.0f px, %d rounds: fastest 1 thread %.0f ms, 2 threads %.0f ms: %.2fx; "
+                        "median of the rounds' ratios %.2fx\n",
+                        d, kThreadRounds, one->seconds * 1e3, two->seconds * 1e3, one->seconds / two->seconds,
+                        medianThreadRatio(d));
     }
 }
 
