@@ -1,7 +1,5 @@
 #include "detail/layer_composite.h"
 
-#include <OpenImageIO/parallel.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -35,9 +33,9 @@ std::vector<FragmentStretch> fragmentStretches(const FragmentField& field)
     return stretches;
 }
 
-/// The levels of fragments [begin, end) of `part` (its arrays already sized); `highest` ← per group the highest
-/// level used.
-std::vector<int> assignStretch(FragmentRows& part, const std::vector<ChannelGroup>& groups, size_t begin, size_t end)
+/// The levels of fragments [begin, end) of `part` (its arrays already sized); returns per group the highest level
+/// used.
+PrivateVector<int> assignStretch(FragmentRows& part, const std::vector<ChannelGroup>& groups, size_t begin, size_t end)
 {
     const size_t G = groups.size();
     PrivateVector<int> highest(G, 0);
@@ -51,7 +49,7 @@ std::vector<int> assignStretch(FragmentRows& part, const std::vector<ChannelGrou
             highest[g] = std::max(highest[g], at.level + (at.upperWeight > 0.0f ? 1 : 0));
         }
     }
-    return std::vector<int>(highest.begin(), highest.end());
+    return highest;
 }
 
 }  // namespace
@@ -84,7 +82,7 @@ void assignFragmentLevels(FragmentField& field, const std::vector<ChannelGroup>&
             part->inFront.resize(part->size());
         }
     const std::vector<FragmentStretch> stretches = fragmentStretches(field);
-    std::vector<std::vector<int>> highest(stretches.size());
+    std::vector<PrivateVector<int>> highest(stretches.size());
     forEachBalanced(int64_t(stretches.size()), nthreads, [&](int64_t i) {
         const FragmentStretch& st = stretches[size_t(i)];
         highest[size_t(i)] = assignStretch(*field.slabs[st.slab].parts()[st.part], groups, st.begin, st.end);

@@ -21,7 +21,8 @@ struct CacheLineAllocator {
     CacheLineAllocator(const CacheLineAllocator<U>&) {}
 
     T* allocate(size_t n) { return static_cast<T*>(::operator new(wholeLines(n), std::align_val_t(kLine))); }
-    void deallocate(T* p, size_t n) { ::operator delete(p, wholeLines(n), std::align_val_t(kLine)); }
+    // Unsized: clang declares the sized aligned delete only with -fsized-deallocation.
+    void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(kLine)); }
 
     template <class U>
     bool operator==(const CacheLineAllocator<U>&) const { return true; }
