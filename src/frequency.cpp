@@ -13,8 +13,8 @@ namespace focus {
 
 namespace {
 
-/// dst ← the four maps of `local` (data-window coordinates), each pixel the largest ξ and σ² of the grid
-/// pixels less than a spacing away: the corners of its grid cell.
+/// dst ← the four maps of `local` (data-window coordinates), each pixel the largest ξ and σ² (at the pixel) of
+/// the grid pixels less than a spacing away: the corners of its grid cell.
 void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid, const FrequencyOptions& options,
            const OIIO::ROI& local)
 {
@@ -25,7 +25,7 @@ void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid,
             for (int x = std::max(local.xbegin, p.x - g + 1); x < std::min(local.xend, p.x + g); ++x) {
                 const size_t i = size_t(y - local.ybegin) * w + (x - local.xbegin);
                 bandwidth[i] = std::max(bandwidth[i], p.bandwidth);
-                variance[i] = std::max(variance[i], p.variance);
+                variance[i] = std::max(variance[i], p.varianceAt(x, y, g));
             }
     const OIIO::ImageSpec& spec = dst.spec();
     for (int y = 0; y < h; ++y)

@@ -198,6 +198,17 @@ TEST(FrequencySamples, AnOccluderAddsItsStepAndConvolvesWhatIsBehind)
     EXPECT_LT(detail::imageBandwidth(samples, 0.98), 0.4);
 }
 
+TEST(FrequencySpectrum, WithoutThePixelFilterTheRadiancesSpectrumRemains)
+{
+    // A box pixel keeps sinc²(f) of the radiance's power at f cycles per pixel: (2/π)² at Nyquist.
+    const detail::RadialSpectrum radiance = detail::withoutPixelFilter({16, std::vector<double>(13, 1.0)});
+    EXPECT_EQ(radiance.power[0], 1.0);
+    const double sinc = std::sin(M_PI / 4) / (M_PI / 4);
+    EXPECT_NEAR(radiance.power[4], 1.0 / (sinc * sinc), 1e-12);
+    EXPECT_NEAR(radiance.power[8], M_PI * M_PI / 4, 1e-12);
+    EXPECT_NEAR(radiance.power[12], M_PI * M_PI / 4, 1e-12);  // the diagonal's rings, past Nyquist: as at it
+}
+
 TEST(FrequencySpectrum, ConservativeExtensionsOfTheInputsSpectrum)
 {
     // Power past Nyquist: the top octave's again, ∝ 1/ω, up to the bound.
@@ -256,6 +267,43 @@ TEST(FrequencyOcclusion, TheDoubleConeMeetsABlurredOccluderOnly)
     // A grid pixel speaks for the pixels up to its footprint away: it gathers what any of them meets.
     EXPECT_EQ(sharp.occludersOf(sharpFront, 14, 16, 2).size(), 1u);
     EXPECT_EQ(buffer.occludersOf(blurredFront, 18, 16, 1).size(), 1u);
+}
+
+TEST(FrequencyOcclusion, ConeCoverageIsTheLayersShareOfEachPixelsDisc)
+{
+    // A scattered layer (CoC 12 px) among other pixels; the fractions of discs of radius 6.5 ∓ reach it covers,
+    // counted pixel by pixel, give each pixel's f(1 − f) (0.25 where the fractions straddle one half).
+    std::mt19937 rng(5);
+    std::bernoulli_distribution inLayer(0.3);
+    detail::VisibleSurfaces s;
+    s.colour = planes(40, 40, 1, [](int, int, int) { return 0.0f; });
+    for (int i = 0; i < 40 * 40; ++i) {
+        s.depth.push_back(1.0);
+        s.coc_px.push_back(inLayer(rng) ? 12.0 : 0.0);
+    }
+    const auto expected = [&](int px, int py, double reach) {
+        const double radius = 6.5, area = M_PI * radius * radius;
+        double inner = 0, outer = 0;
+        for (int qy = 0; qy < 40; ++qy)
+            for (int qx = 0; qx < 40; ++qx) {
+                const double r2 = double(qx - px) * (qx - px) + double(qy - py) * (qy - py);
+                if (s.coc_px[s.index(qx, qy)] == 12.0) {
+                    inner += radius - reach >= 0 && r2 <= (radius - reach) * (radius - reach) ? 1 : 0;
+                    outer += r2 <= (radius + reach) * (radius + reach) ? 1 : 0;
+                }
+            }
+        const double low = std::min(1.0, inner / area), high = std::min(1.0, outer / area);
+        return low <= 0.5 && high >= 0.5 ? 0.25 : std::max(low * (1 - low), high * (1 - high));
+    };
+    for (const auto& [x, y] : {std::make_pair(20, 20), std::make_pair(1, 2), std::make_pair(38, 30)}) {
+        const detail::ConeCoverage coverage(s, x, y, 12.0, 3);
+        EXPECT_DOUBLE_EQ(coverage.stepVariance(x, y, 3 * std::sqrt(2.0)), expected(x, y, 3 * std::sqrt(2.0)));
+        for (int py = std::max(0, y - 3); py <= std::min(39, y + 3); ++py)
+            for (int px = std::max(0, x - 3); px <= std::min(39, x + 3); ++px)
+                for (const double reach : {0.0, std::sqrt(0.5), 2.0})
+                    ASSERT_DOUBLE_EQ(coverage.stepVariance(px, py, reach), expected(px, py, reach))
+                        << px << "," << py << " reach " << reach;
+    }
 }
 
 // ---- The maps ------------------------------------------------------------------------------------------------
@@ -363,6 +411,23 @@ TEST(FrequencyMaps, DeterministicAndTheSameForDeepInputAndRegions)
     // The in-focus plane's lens sees one point; beside the blurred square it sees the square's edge too.
     EXPECT_EQ(mapAt(one, "lensvariance", 50, 50), 0.0f);
     EXPECT_GT(mapAt(one, "lensvariance", 33, 25), 0.01);
+}
+
+TEST(FrequencyMaps, AnOccludersStepCountsInEachPixelsOwnCone)
+{
+    // A plain square at 0.2 m (CoC 10 px) over a plain plane in focus at 3 m: only pixels whose cone of lens rays
+    // (radius 5.5 px at the square) takes in part of the square see the step; a pixel 8 px beside it does not,
+    // though its grid cell's pixels do.
+    OIIO::ImageBuf image = texturedPlane(3.0, [](int, int) { return 0.2f; });
+    for (int y = 20; y < 30; ++y)
+        for (int x = 20; x < 30; ++x)
+            image.setpixel(x, y, std::array<float, 5>{0.9f, 0.9f, 0.9f, 1.0f, 0.2f}.data(), 5);
+    OIIO::ImageBuf maps;
+    ASSERT_TRUE(focus::frequencyMaps(maps, image, testLens(2, 3), {})) << maps.geterror();
+    EXPECT_GT(mapAt(maps, "lensvariance", 32, 25), 0.01);
+    EXPECT_GT(mapAt(maps, "lensvariance", 34, 25), 0.0f);
+    EXPECT_EQ(mapAt(maps, "lensvariance", 37, 25), 0.0f);
+    EXPECT_EQ(mapAt(maps, "lenssamples", 37, 25), 1.0f);
 }
 
 TEST(FrequencyMaps, TheWindowedPredictionPoolsTheGridUnderTheMeasurementsWindow)
@@ -550,9 +615,9 @@ TEST(FrequencyValidation, PredictionsBoundTheThinLensMeasurements)
         EXPECT_GE(windowed.bounded, 0.95) << v.file;
         EXPECT_LE(windowed.medianRatio, 4.0) << v.file;
         EXPECT_GE(samples.bounded, 0.95) << v.file;
-        // What is achieved where the targets are missed (see the README): the lens variance is bounded at 93–98%
-        // of the pixels, and over-predicted near focus (CoC < 1 px), where it is tiny, by the conservative choices.
-        EXPECT_GE(variance.bounded, 0.92) << v.file;
+        EXPECT_GE(variance.bounded, 0.95) << v.file;
+        // What is achieved where the target is missed (see the README): the lens variance is over-predicted
+        // 5–8× at the median on potmesil and edges, most near focus (CoC < 1 px), by the conservative choices.
         EXPECT_LE(variance.medianRatio, 10.0) << v.file;
         EXPECT_LE(samples.medianRatio, 25.0) << v.file;
     }

@@ -47,12 +47,14 @@ struct FrequencyOptions {
 /// surface's layer, sheared to the plane in focus (§3.3.1), convolved with each occluder its double cone of lens
 /// rays meets in the depth map (§3.3.2, Fig. 5) and cut off by the aperture (§3.3.3). Each grid pixel speaks for
 /// the pixels of the four grid cells around it, which keep the largest ξ and σ² that reach them (§3.1).
-/// What keeps it conservative where the input is all it knows: power past the input's Nyquist frequency as much
-/// as its top octave holds (an antialiased input has lost it); an occluder's visibility spectrum taken from its
-/// silhouette in the depth map, one order of ω slower (the paper's ∝ 1/ω for a step); its step's variance the
-/// largest f(1 − f) over the pixels the grid pixel speaks for (f: the share of the cone it covers); the texture
-/// behind an occluder convolved with it (§4.6); every frequency sample at the phase that varies most over the
-/// lens. What it cannot see: a semi-transparent surface's pixels carry what shows through it at its own depth.
+/// What keeps it conservative where the input is all it knows: the input's pixels taken as box means of the
+/// radiance, whose power at the pixel scale the lens rays see undimmed (sinc² undone); power past the input's
+/// Nyquist frequency as much as its top octave holds (an antialiased input has lost it); an occluder's
+/// visibility spectrum taken from its silhouette in the depth map, one order of ω slower (the paper's ∝ 1/ω for
+/// a step); its step's variance f(1 − f) for each pixel's own cone (f: the share of it the occluder's pixels
+/// cover, at its largest between the disc shrunk and grown by half a pixel's diagonal), a pixel whose cone no
+/// step reaches seeing its surface alone; the texture behind an occluder convolved with it (§4.6); every
+/// frequency sample at the phase that varies most over the lens. What it cannot see: a semi-transparent surface's pixels carry what shows through it at its own depth.
 /// `roi` selects output pixels of src's data window (default: all); dst is reset to it, its display window and
 /// metadata src's.
 bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options,

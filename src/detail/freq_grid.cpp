@@ -55,15 +55,15 @@ WindowMasks windowMasks(const VisibleSurfaces& s, int x, int y, int n, double co
     return masks;
 }
 
-/// The spectrum of the visible surface around (x, y): the input's, over the pixels of its layer, with the power
-/// its pixels could not hold.
+/// The spectrum of the visible surface around (x, y): the input's, over the pixels of its layer, as radiance
+/// rather than pixels, with the power its pixels could not hold.
 RadialSpectrum surfaceSpectrum(const VisibleSurfaces& s, const SpectrumWindow& window, int x, int y,
                                double maxFrequency)
 {
     const int n = window.size();
     const WindowMasks masks = windowMasks(s, x, y, n, s.coc_px[s.index(x, y)]);
-    return withPowerPastNyquist(maskedPowerSpectrum(s.colour, window, x - n / 2, y - n / 2, masks.layer),
-                                maxFrequency);
+    return withPowerPastNyquist(
+        withoutPixelFilter(maskedPowerSpectrum(s.colour, window, x - n / 2, y - n / 2, masks.layer)), maxFrequency);
 }
 
 /// The spectrum of an occluder's visibility around (x, y): that of the indicator of its layer's pixels in the
@@ -76,30 +76,6 @@ RadialSpectrum blockerSpectrum(const VisibleSurfaces& s, const SpectrumWindow& w
     const PixelPlanes indicator{n, n, 1, std::vector<float>(masks.layer.begin(), masks.layer.end())};
     return withSlowerFallOff(
         withPowerPastNyquist(maskedPowerSpectrum(indicator, window, 0, 0, masks.inside), maxFrequency));
-}
-
-/// The most variance a step of Δ² = 1 gives over the lens (§3.3.2's occluder energy): f(1 − f) for the
-/// fraction f of the cone of lens rays it covers, at the largest over the pixels within `footprint_px` of
-/// (x, y). The cone at the occluder's depth is the disc of diameter |CoC| (plus half a pixel); a pixel of the
-/// footprint sees between the occluder's pixels in that disc shrunk and grown by the footprint's reach.
-double stepVariance(const VisibleSurfaces& s, int x, int y, double coc_px, int footprint_px)
-{
-    const double radius = 0.5 * std::abs(coc_px) + 0.5, reach = std::sqrt(2.0) * footprint_px;
-    const int extent = int(std::ceil(radius + reach));
-    long long inner = 0, outer = 0;
-    for (int qy = std::max(0, y - extent); qy <= std::min(s.colour.height - 1, y + extent); ++qy)
-        for (int qx = std::max(0, x - extent); qx <= std::min(s.colour.width - 1, x + extent); ++qx) {
-            if (!sameLayer(s.coc_px[s.index(qx, qy)], coc_px))
-                continue;
-            const double r = std::hypot(qx - x, qy - y);
-            inner += r <= radius - reach ? 1 : 0;
-            outer += r <= radius + reach ? 1 : 0;
-        }
-    const double area = M_PI * radius * radius;
-    const double low = std::min(1.0, inner / area), high = std::min(1.0, outer / area);
-    if (low <= 0.5 && high >= 0.5)
-        return 0.25;
-    return std::max(low * (1.0 - low), high * (1.0 - high));
 }
 
 /// The image's power after the aperture in the rings of a `window_px` window.
@@ -124,21 +100,69 @@ struct RayAnalysis {
     GridPrediction operator()(int x, int y, std::atomic<long long>& occluderCount) const
     {
         const double xiMax = maxBandwidth(options);
+        const int footprint = options.grid_px - 1;
         std::vector<FrequencySample> samples;
         addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, xiMax),
                           surfaces.coc_px[surfaces.index(x, y)], options.spectrumSamples, hashPixel(x, y, 0x5eed, 0));
-        const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, options.grid_px - 1);
-        for (size_t o = 0; o < occluders.size(); ++o)
-            addOccluder(samples, occluders[o].coc_px,
-                        occluders[o].contrast
-                            * stepVariance(surfaces, x, y, occluders[o].coc_px, options.grid_px - 1),
+        const size_t surfaceSamples = samples.size();
+        const double surfaceVariance = lensVariance(samples);
+        const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, footprint);
+        std::vector<OccluderPart> parts;
+        for (size_t o = 0; o < occluders.size(); ++o) {
+            ConeCoverage coverage(surfaces, x, y, occluders[o].coc_px, footprint);
+            const double step = coverage.stepVariance(x, y, std::sqrt(2.0) * footprint);
+            const size_t before = samples.size();
+            addOccluder(samples, occluders[o].coc_px, occluders[o].contrast * step,
                         blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
                         hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
+            if (samples.size() > before)
+                parts.push_back({std::move(coverage), step, before, samples.size()});
+        }
         occluderCount += (long long)occluders.size();
-        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), lensVariance(samples), {}};
+        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), lensVariance(samples), {}, {}};
+        if (!parts.empty())
+            p.cellVariance = cellVariances(x, y, footprint, samples, surfaceSamples, surfaceVariance, parts);
         if (ringWindow_px > 0)
             p.rings = imageRings(samples, ringWindow_px, SpectrumWindow::ringsFor(ringWindow_px));
         return p;
+    }
+
+    /// An occluder whose step the samples hold: its layer's coverage, the step variance they were given for the
+    /// whole footprint, and where its samples lie.
+    struct OccluderPart {
+        ConeCoverage coverage;
+        double footprintStep;
+        size_t first, last;
+    };
+
+    /// σ² at each pixel of the footprint of (x, y), row by row: the step variance of each occluder at the pixel
+    /// itself rather than the largest over the footprint (the share of the cone an edge covers changes within
+    /// a pixel of it), its samples' variance being linear in it. Where no occluder's step reaches the pixel's
+    /// cone, the lens sees the surface alone; where one does, the surface as the occluders convolve it.
+    std::vector<float> cellVariances(int x, int y, int footprint, const std::vector<FrequencySample>& samples,
+                                     size_t surfaceSamples, double surfaceVariance,
+                                     const std::vector<OccluderPart>& parts) const
+    {
+        const double behind = std::max(surfaceVariance, lensVariance(samples.data(), samples.data() + surfaceSamples));
+        std::vector<double> perUnitStep;
+        for (const OccluderPart& part : parts)
+            perUnitStep.push_back(lensVariance(samples.data() + part.first, samples.data() + part.last)
+                                  / part.footprintStep);
+        std::vector<float> cell;
+        cell.reserve(size_t(2 * footprint + 1) * size_t(2 * footprint + 1));
+        for (int py = y - footprint; py <= y + footprint; ++py)
+            for (int px = x - footprint; px <= x + footprint; ++px) {
+                double steps = 0.0;
+                bool reached = false;
+                for (size_t k = 0; k < parts.size(); ++k) {
+                    // Reach √½: where in its pixel the silhouette lies.
+                    const double step = parts[k].coverage.stepVariance(px, py, std::sqrt(0.5));
+                    reached |= step > 0.0;
+                    steps += perUnitStep[k] * step;
+                }
+                cell.push_back(float(reached ? behind + steps : surfaceVariance));
+            }
+        return cell;
     }
 };
 
@@ -162,7 +186,7 @@ bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOpt
         for (int x = g / 2; x < grid.surfaces.colour.width; x += g)
             if (x >= local.xbegin - reach_px && x < local.xend + reach_px && y >= local.ybegin - reach_px
                 && y < local.yend + reach_px)
-                grid.points.push_back({x, y, 0.0, 0.0, {}});
+                grid.points.push_back({x, y, 0.0, 0.0, {}, {}});
     std::atomic<long long> occluders{0};
     const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px};
     OIIO::parallel_for(int64_t(0), int64_t(grid.points.size()), [&](int64_t i) {

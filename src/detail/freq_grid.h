@@ -17,6 +17,17 @@ struct GridPrediction {
     double bandwidth = 0.0;   ///< ξ, cycles per pixel
     double variance = 0.0;    ///< σ²
     std::vector<double> rings;  ///< with ringWindow_px: the image's power after the aperture, per ring of it
+    /// Where occluders reach it: σ² at each pixel of the (2·grid_px − 1)² the grid pixel speaks for, row by row.
+    std::vector<float> cellVariance;
+
+    /// σ² at pixel (px, py), at most grid_px − 1 from (x, y) along each axis.
+    double varianceAt(int px, int py, int grid_px) const
+    {
+        const int side = 2 * grid_px - 1;
+        return cellVariance.empty()
+                   ? variance
+                   : double(cellVariance[size_t(py - y + grid_px - 1) * size_t(side) + size_t(px - x + grid_px - 1)]);
+    }
 };
 
 struct FrequencyGrid {

@@ -20,6 +20,55 @@ std::pair<int, int> beyond(const VisibleSurfaces& s, int x, int y, int fromX, in
 
 }  // namespace
 
+ConeCoverage::ConeCoverage(const VisibleSurfaces& s, int x, int y, double coc_px, int footprint_px)
+    : radius_(0.5 * std::abs(coc_px) + 0.5)
+{
+    const int extent = int(std::ceil(radius_ + std::sqrt(2.0) * footprint_px)) + 1;
+    x0_ = std::max(0, x - extent), y0_ = std::max(0, y - extent);
+    width_ = std::max(0, std::min(s.colour.width, x + extent + 1) - x0_);
+    height_ = std::max(0, std::min(s.colour.height, y + extent + 1) - y0_);
+    prefix_.assign(size_t(width_ + 1) * height_, 0);
+    for (int j = 0; j < height_; ++j) {
+        int* row = &prefix_[size_t(j) * (width_ + 1)];
+        for (int i = 0; i < width_; ++i)
+            row[i + 1] = row[i] + (sameLayer(s.coc_px[s.index(x0_ + i, y0_ + j)], coc_px) ? 1 : 0);
+    }
+}
+
+long long ConeCoverage::within(int px, int py, double r) const
+{
+    if (r < 0.0)
+        return 0;
+    const double r2 = r * r;
+    const int rows = int(std::floor(r));
+    long long count = 0;
+    for (int dy = -rows; dy <= rows; ++dy) {
+        const int j = py + dy - y0_;
+        if (j < 0 || j >= height_)
+            continue;
+        // The widest |dx| with dx² + dy² ≤ r², the square root's rounding corrected in integers.
+        int w = int(std::sqrt(std::max(0.0, r2 - double(dy) * dy)));
+        while (double(w + 1) * (w + 1) + double(dy) * dy <= r2)
+            ++w;
+        while (w >= 0 && double(w) * w + double(dy) * dy > r2)
+            --w;
+        const int a = std::max(px - w - x0_, 0), b = std::min(px + w - x0_, width_ - 1);
+        if (w >= 0 && a <= b)
+            count += prefix_[size_t(j) * (width_ + 1) + size_t(b) + 1] - prefix_[size_t(j) * (width_ + 1) + size_t(a)];
+    }
+    return count;
+}
+
+double ConeCoverage::stepVariance(int px, int py, double reach_px) const
+{
+    const double area = M_PI * radius_ * radius_;
+    const double low = std::min(1.0, within(px, py, radius_ - reach_px) / area);
+    const double high = std::min(1.0, within(px, py, radius_ + reach_px) / area);
+    if (low <= 0.5 && high >= 0.5)
+        return 0.25;
+    return std::max(low * (1.0 - low), high * (1.0 - high));
+}
+
 OcclusionBuffer::OcclusionBuffer(const VisibleSurfaces& surfaces)
 {
     const int w = surfaces.colour.width, h = surfaces.colour.height;

@@ -13,6 +13,30 @@ struct Occluder {
     double contrast;  ///< Δ², the square of the radiance step across its silhouette (mean over channels)
 };
 
+/// The pixels of one occluder's layer around a grid pixel, counted row by row, for the share of a nearby pixel's
+/// cone of lens rays it covers: the cone at the occluder's depth is the disc of diameter |CoC| (plus half a
+/// pixel) around the pixel.
+class ConeCoverage {
+public:
+    /// Counts the pixels of the layer of CoC `coc_px` within reach of the cones of the pixels up to
+    /// `footprint_px` from (x, y) along each axis, with their discs grown by up to √2·footprint_px.
+    ConeCoverage(const VisibleSurfaces& s, int x, int y, double coc_px, int footprint_px);
+
+    /// The most variance a step of Δ² = 1 gives over the lens of pixel (px, py) (§3.3.2's occluder energy): f(1 −
+    /// f) at its largest for a fraction f of the cone covered between the layer's pixels in the disc shrunk and
+    /// in the disc grown by `reach_px` (the extent of the pixels it speaks for; at a single pixel, the silhouette's
+    /// place within its pixels).
+    double stepVariance(int px, int py, double reach_px) const;
+
+private:
+    int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;  ///< the region counted, clipped to the image
+    double radius_ = 0.0;                            ///< the cone's radius at the occluder, pixels
+    std::vector<int> prefix_;  ///< per row of the region, the layer's pixels left of each column (width_ + 1)
+
+    /// The layer's pixels (qx, qy) with (qx − px)² + (qy − py)² ≤ r².
+    long long within(int px, int py, double r) const;
+};
+
 class OcclusionBuffer {
 public:
     /// Finds every pixel on the near side of a discontinuity: a 4-neighbour not in its layer (sameLayer) and

@@ -117,8 +117,14 @@ double imageBandwidth(const std::vector<FrequencySample>& samples, double fracti
 
 double lensVariance(const std::vector<FrequencySample>& samples)
 {
+    return lensVariance(samples.data(), samples.data() + samples.size());
+}
+
+double lensVariance(const FrequencySample* first, const FrequencySample* last)
+{
     double variance = 0.0;
-    for (const FrequencySample& s : samples) {
+    for (const FrequencySample* p = first; p != last; ++p) {
+        const FrequencySample& s = *p;
         // A cosine of angular frequency ω and phase φ over the aperture has mean â(ω)·cos φ and mean square
         // (1 + â(2ω)·cos 2φ)/2; its variance, at the phase that makes it largest, in units of its power.
         const double k1 = apertureAmplitude(s.angular), k2 = apertureAmplitude(2.0 * s.angular);

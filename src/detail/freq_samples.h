@@ -54,5 +54,7 @@ double imageBandwidth(const std::vector<FrequencySample>& samples, double fracti
 /// each sample counts at the phase that makes it vary most over the lens, max(1 + â(2ωa) − 2â(ωa)², 1 − â(2ωa)):
 /// near focus twice the phase average, far from it the same.
 double lensVariance(const std::vector<FrequencySample>& samples);
+/// The same over the samples [first, last): what one part of a spectrum contributes.
+double lensVariance(const FrequencySample* first, const FrequencySample* last);
 
 }  // namespace focus::detail

@@ -151,6 +151,16 @@ RadialSpectrum crossPowerSpectrum(const PixelPlanes& a, const PixelPlanes& b, co
     return spectrum;
 }
 
+RadialSpectrum withoutPixelFilter(const RadialSpectrum& spectrum)
+{
+    RadialSpectrum radiance = spectrum;
+    for (size_t r = 1; r < radiance.power.size(); ++r) {
+        const double f = M_PI * std::min(0.5, double(r) / spectrum.window_px), sinc = std::sin(f) / f;
+        radiance.power[r] /= sinc * sinc;
+    }
+    return radiance;
+}
+
 RadialSpectrum withPowerPastNyquist(const RadialSpectrum& spectrum, double maxFrequency)
 {
     const int n = spectrum.window_px, nyquist = n / 2, last = int(std::ceil(maxFrequency * n));

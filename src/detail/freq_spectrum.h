@@ -57,6 +57,12 @@ RadialSpectrum maskedPowerSpectrum(const PixelPlanes& image, const SpectrumWindo
 RadialSpectrum crossPowerSpectrum(const PixelPlanes& a, const PixelPlanes& b, const SpectrumWindow& window, int x0,
                                   int y0);
 
+/// The spectrum of the radiance itself rather than of its pixels: ring r's power over the box filter's sinc²(r/n)
+/// (at most ½ cycle per pixel, where it is (2/π)²). A rendered pixel is the mean of the radiance over its area,
+/// which at the top octave keeps as little as 40 % of the power, while the lens rays of a pixel (§3.4.2) each
+/// see the radiance at a point: without this, fine texture varies over the lens more than the pixels show.
+RadialSpectrum withoutPixelFilter(const RadialSpectrum& spectrum);
+
 /// `spectrum` with what its pixels could not hold: the power of its top octave (¼–½ cycle per pixel) again,
 /// spread ∝ 1/ω from the Nyquist frequency to `maxFrequency` (cycles per pixel), in rings added as needed. An
 /// antialiased image has lost what lay past its pixels' Nyquist frequency; texture whose power reaches the
