@@ -617,9 +617,10 @@ TEST(FrequencyValidation, PredictionsBoundTheThinLensMeasurements)
         EXPECT_GE(samples.bounded, 0.95) << v.file;
         EXPECT_GE(variance.bounded, 0.95) << v.file;
         // What is achieved where the target is missed (see the README): the lens variance is over-predicted
-        // 5–8× at the median on potmesil and edges, most near focus (CoC < 1 px), by the conservative choices.
+        // 5–8× at the median on potmesil and edges, most near focus (CoC < 1 px), by the conservative choices;
+        // eq. 6's n, ∝ σ^(4/3), 3–6× (edges asked 23× the rays it needed before the per-pixel steps).
         EXPECT_LE(variance.medianRatio, 10.0) << v.file;
-        EXPECT_LE(samples.medianRatio, 25.0) << v.file;
+        EXPECT_LE(samples.medianRatio, 8.0) << v.file;
     }
 }
 

@@ -54,7 +54,9 @@ struct FrequencyOptions {
 /// a step); its step's variance f(1 − f) for each pixel's own cone (f: the share of it the occluder's pixels
 /// cover, at its largest between the disc shrunk and grown by half a pixel's diagonal), a pixel whose cone no
 /// step reaches seeing its surface alone; the texture behind an occluder convolved with it (§4.6); every
-/// frequency sample at the phase that varies most over the lens. What it cannot see: a semi-transparent surface's pixels carry what shows through it at its own depth.
+/// frequency sample at the phase that varies most over the lens. What it cannot see: a semi-transparent
+/// surface's pixels carry what shows through it at its own depth; a source smaller than a pixel hides its
+/// radiance in the pixel's mean.
 /// `roi` selects output pixels of src's data window (default: all); dst is reset to it, its display window and
 /// metadata src's.
 bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options,
