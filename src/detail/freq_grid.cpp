@@ -116,49 +116,52 @@ struct RayAnalysis {
                         blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
                         hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
             if (samples.size() > before)
-                parts.push_back({std::move(coverage), step, before, samples.size()});
+                parts.push_back({std::move(coverage), step, before, samples.size(), 0.0});
         }
         occluderCount += (long long)occluders.size();
-        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), lensVariance(samples), {}, {}};
+        // σ²: the surface as the occluders convolve it, and each occluder's step, convolved by those after it.
+        const double behind = lensVariance(samples.data(), samples.data() + surfaceSamples);
+        double variance = behind;
+        for (OccluderPart& part : parts) {
+            part.variance = lensVariance(samples.data() + part.first, samples.data() + part.last);
+            variance += part.variance;
+        }
+        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), variance, {}, {}};
         if (!parts.empty())
-            p.cellVariance = cellVariances(x, y, footprint, samples, surfaceSamples, surfaceVariance, parts);
+            p.cellVariance = cellVariances(x, y, footprint, std::max(surfaceVariance, behind), surfaceVariance, parts);
         if (ringWindow_px > 0)
             p.rings = imageRings(samples, ringWindow_px, SpectrumWindow::ringsFor(ringWindow_px));
         return p;
     }
 
     /// An occluder whose step the samples hold: its layer's coverage, the step variance they were given for the
-    /// whole footprint, and where its samples lie.
+    /// whole footprint, where its samples lie and the variance they add at that step.
     struct OccluderPart {
         ConeCoverage coverage;
         double footprintStep;
         size_t first, last;
+        double variance;
     };
 
     /// σ² at each pixel of the footprint of (x, y), row by row: the step variance of each occluder at the pixel
     /// itself rather than the largest over the footprint (the share of the cone an edge covers changes within
     /// a pixel of it), its samples' variance being linear in it. Where no occluder's step reaches the pixel's
-    /// cone, the lens sees the surface alone; where one does, the surface as the occluders convolve it.
-    std::vector<float> cellVariances(int x, int y, int footprint, const std::vector<FrequencySample>& samples,
-                                     size_t surfaceSamples, double surfaceVariance,
+    /// cone, the lens sees the surface alone (`surfaceVariance`); where one does, the surface as the occluders
+    /// convolve it (`behind`) and the steps.
+    std::vector<float> cellVariances(int x, int y, int footprint, double behind, double surfaceVariance,
                                      const std::vector<OccluderPart>& parts) const
     {
-        const double behind = std::max(surfaceVariance, lensVariance(samples.data(), samples.data() + surfaceSamples));
-        std::vector<double> perUnitStep;
-        for (const OccluderPart& part : parts)
-            perUnitStep.push_back(lensVariance(samples.data() + part.first, samples.data() + part.last)
-                                  / part.footprintStep);
         std::vector<float> cell;
         cell.reserve(size_t(2 * footprint + 1) * size_t(2 * footprint + 1));
         for (int py = y - footprint; py <= y + footprint; ++py)
             for (int px = x - footprint; px <= x + footprint; ++px) {
                 double steps = 0.0;
                 bool reached = false;
-                for (size_t k = 0; k < parts.size(); ++k) {
+                for (const OccluderPart& part : parts) {
                     // Reach √½: where in its pixel the silhouette lies.
-                    const double step = parts[k].coverage.stepVariance(px, py, std::sqrt(0.5));
+                    const double step = part.coverage.stepVariance(px, py, std::sqrt(0.5));
                     reached |= step > 0.0;
-                    steps += perUnitStep[k] * step;
+                    steps += part.variance / part.footprintStep * step;
                 }
                 cell.push_back(float(reached ? behind + steps : surfaceVariance));
             }
