@@ -147,6 +147,37 @@ TEST(FrequencySamples, TheShearMovesPowerToTheLensAndTheApertureCutsIt)
     EXPECT_NEAR(detail::imageBandwidth(inFocus, 0.98), 8.5 / 32, 0.5 / 32);
 }
 
+TEST(FrequencySamples, TheBandwidthIsTheFrequencyWherePowerSortedByFrequencyReachesTheFraction)
+{
+    // Against sorting every sample: sets of many sizes, with repeated frequencies and samples the aperture stops.
+    std::mt19937 rng(9);
+    std::uniform_int_distribution<int> ring(0, 40);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const int n : {1, 2, 7, 33, 100, 1000, 4096, -64, -200, -1000}) {
+        // n < 0: |n| samples of whole energies the aperture passes whole, whose sums hit the fractions exactly.
+        std::vector<detail::FrequencySample> samples;
+        for (int i = 0; i < std::abs(n); ++i)
+            samples.push_back({(u(rng) < 0.5 ? -1 : 1) * ring(rng) / 32.0, n < 0 ? 0.0 : u(rng) < 0.2 ? 1.0 : 3 * u(rng),
+                               n < 0 ? double(1 + i % 3) : u(rng)});
+        std::vector<std::pair<double, double>> sorted;
+        double total = 0.0;
+        for (const detail::FrequencySample& s : samples) {
+            sorted.emplace_back(std::abs(s.spatial), s.energy * detail::aperturePower(s.angular));
+            total += sorted.back().second;
+        }
+        std::sort(sorted.begin(), sorted.end());
+        for (const double fraction : {0.0, 0.25, 0.3, 0.5, 0.98, 1.0}) {
+            double below = 0.0, expected = sorted.back().first;
+            for (const auto& [frequency, power] : sorted)
+                if ((below += power) >= fraction * total) {
+                    expected = frequency;
+                    break;
+                }
+            EXPECT_EQ(detail::imageBandwidth(samples, fraction), expected) << n << " samples, fraction " << fraction;
+        }
+    }
+}
+
 TEST(FrequencySamples, NearFocusTheVarianceIsTheGradientsOverTheLensAtItsWorstPhase)
 {
     // A cosine of power 1 at ω cycles per aperture varies over the lens by 1 − â(ω)² on average over its phase,

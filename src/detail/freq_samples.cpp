@@ -10,16 +10,65 @@ namespace focus::detail {
 
 namespace {
 
-/// Independent streams of one spectrum's random numbers.
+/// Independent streams of one spectrum's random numbers, each keyed once per spectrum.
 enum Stream : uint32_t { RingChoice = 1, RingJitter, Sign, Order };
 
-double uniform(uint32_t i, uint32_t seed, Stream stream) { return uniform01(i, hashPixel(0, 0, seed, stream)); }
+struct Streams {
+    uint32_t key[4];
+    explicit Streams(uint32_t seed)
+        : key{hashPixel(0, 0, seed, RingChoice), hashPixel(0, 0, seed, RingJitter), hashPixel(0, 0, seed, Sign),
+              hashPixel(0, 0, seed, Order)}
+    {
+    }
+    double uniform(uint32_t i, Stream stream) const { return uniform01(i, key[stream - 1]); }
+};
 
 /// The first ring whose cumulative power reaches `target`.
 size_t ringAt(const std::vector<double>& cumulative, double target)
 {
     const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), target);
     return std::min(size_t(it - cumulative.begin()), cumulative.size() - 1);
+}
+
+using Weighted = std::pair<double, double>;  ///< a value and its weight
+
+/// The value at which the weights of the values up to it, in increasing order, first reach `target`: by
+/// selection rather than a sort (a grid pixel's thousands of samples were sorted for one percentile, a third of
+/// the estimator's time). Three-way partitions around a median of three narrow the range holding it; the last
+/// few are sorted. The largest value when the weights never reach the target.
+double weightedPercentile(std::vector<Weighted>& items, double target)
+{
+    constexpr size_t kSorted = 32;
+    double below = 0.0;  // the weight of the items known to lie before [first, last)
+    auto first = items.begin(), last = items.end();
+    while (size_t(last - first) > kSorted) {
+        const double a = first->first, b = (first + (last - first) / 2)->first, c = (last - 1)->first;
+        const double pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
+        const auto less = std::partition(first, last, [&](const Weighted& w) { return w.first < pivot; });
+        const auto equal = std::partition(less, last, [&](const Weighted& w) { return w.first == pivot; });
+        double lessWeight = 0.0, equalWeight = 0.0;
+        for (auto it = first; it != less; ++it)
+            lessWeight += it->second;
+        for (auto it = less; it != equal; ++it)
+            equalWeight += it->second;
+        if (less != first && below + lessWeight >= target) {
+            last = less;
+        } else if (below + lessWeight + equalWeight >= target) {
+            return pivot;
+        } else {
+            below += lessWeight + equalWeight;
+            first = equal;
+        }
+    }
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+        below += it->second;
+        if (below >= target)
+            return it->first;
+    }
+    // Rounding (the partitions' sums against these) left the target just out of reach: the next value has it.
+    return last != items.end() ? std::min_element(last, items.end())->first
+                               : std::max_element(items.begin(), items.end())->first;
 }
 
 }  // namespace
@@ -30,17 +79,18 @@ std::vector<double> drawFrequencies(const RadialSpectrum& spectrum, int count, u
     for (size_t r = 1; r < spectrum.power.size(); ++r)
         cumulative[r] = cumulative[r - 1] + std::max(spectrum.power[r], 0.0);
     std::vector<double> frequencies(size_t(std::max(count, 0)));
+    const Streams streams(seed);
     for (int i = 0; i < count; ++i) {
         // Stratified in the power, so the rings get their share of samples however few there are.
-        const double target = (i + uniform(uint32_t(i), seed, RingChoice)) / count * cumulative.back();
-        const double cycles = double(ringAt(cumulative, target)) - 0.5 + uniform(uint32_t(i), seed, RingJitter);
-        const double sign = uniform(uint32_t(i), seed, Sign) < 0.5 ? -1.0 : 1.0;
+        const double target = (i + streams.uniform(uint32_t(i), RingChoice)) / count * cumulative.back();
+        const double cycles = double(ringAt(cumulative, target)) - 0.5 + streams.uniform(uint32_t(i), RingJitter);
+        const double sign = streams.uniform(uint32_t(i), Sign) < 0.5 ? -1.0 : 1.0;
         frequencies[size_t(i)] = sign * cycles / spectrum.window_px;
     }
     // Fisher–Yates, so that the k-th draw is not the k-th smallest: convolving two sample sets pairs them up.
     for (int i = count - 1; i > 0; --i)
         std::swap(frequencies[size_t(i)],
-                  frequencies[std::min(size_t(i), size_t(uniform(uint32_t(i), seed, Order) * (i + 1)))]);
+                  frequencies[std::min(size_t(i), size_t(streams.uniform(uint32_t(i), Order) * (i + 1)))]);
     return frequencies;
 }
 
@@ -105,14 +155,7 @@ double imageBandwidth(const std::vector<FrequencySample>& samples, double fracti
     }
     if (!(total > 0.0))
         return 0.0;
-    std::sort(passed.begin(), passed.end());
-    double below = 0.0;
-    for (const auto& [frequency, power] : passed) {
-        below += power;
-        if (below >= fraction * total)
-            return frequency;
-    }
-    return passed.back().first;
+    return weightedPercentile(passed, fraction * total);
 }
 
 double lensVariance(const std::vector<FrequencySample>& samples)
