@@ -10,9 +10,10 @@ namespace focus::detail {
 
 namespace {
 
-/// Independent streams of one spectrum's random numbers, each keyed once per spectrum.
+/// Independent streams of one spectrum's random numbers.
 enum Stream : uint32_t { RingChoice = 1, RingJitter, Sign, Order };
 
+/// The four streams' keys for one seed, hashed once rather than at every draw.
 struct Streams {
     uint32_t key[4];
     explicit Streams(uint32_t seed)
@@ -46,6 +47,8 @@ double weightedPercentile(std::vector<Weighted>& items, double target)
         const double pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
         const auto less = std::partition(first, last, [&](const Weighted& w) { return w.first < pivot; });
         const auto equal = std::partition(less, last, [&](const Weighted& w) { return w.first == pivot; });
+        if (equal == less)
+            break;  // a pivot equal to nothing (not a number): no progress to make, sort what is left
         double lessWeight = 0.0, equalWeight = 0.0;
         for (auto it = first; it != less; ++it)
             lessWeight += it->second;
