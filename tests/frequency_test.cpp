@@ -461,6 +461,29 @@ TEST(FrequencyMaps, AnOccludersStepCountsInEachPixelsOwnCone)
     EXPECT_EQ(mapAt(maps, "lenssamples", 37, 25), 1.0f);
 }
 
+TEST(FrequencyMaps, ASurfacesPixelsSeeWhatLiesPastItsEdgeWithinTheirCone)
+{
+    // Stripes of period 4 px on a wall in focus at 3 m, and a plain post at 0.2 m (CoC 10 px, a cone of radius
+    // 5.5 px at the post) 8 px wide: the post's middle pixel, 4 px from either edge and 6 px from the nearest
+    // grid pixel on the wall, sees the stripes past both edges, and needs the wall's image samples. A post 24 px
+    // wide keeps its middle pixel's cone on itself, where the image is plain.
+    auto post = [](int halfWidth) {
+        OIIO::ImageBuf image =
+            texturedPlane(3.0, [](int x, int) { return float(0.5 + 0.4 * std::sin(M_PI * x / 2)); });
+        for (int y = 0; y < 64; ++y)
+            for (int x = 32 - halfWidth; x < 32 + halfWidth; ++x)
+                image.setpixel(x, y, std::array<float, 5>{0.3f, 0.3f, 0.3f, 1.0f, 0.2f}.data(), 5);
+        return image;
+    };
+    OIIO::ImageBuf wall, thin, wide;
+    ASSERT_TRUE(focus::frequencyMaps(wall, post(0), testLens(2, 3), {})) << wall.geterror();
+    ASSERT_TRUE(focus::frequencyMaps(thin, post(4), testLens(2, 3), {})) << thin.geterror();
+    ASSERT_TRUE(focus::frequencyMaps(wide, post(12), testLens(2, 3), {})) << wide.geterror();
+    EXPECT_GT(mapAt(wall, "bandwidth", 32, 32), 0.25);
+    EXPECT_GE(mapAt(thin, "bandwidth", 32, 32), 0.9 * mapAt(wall, "bandwidth", 32, 32));
+    EXPECT_LT(mapAt(wide, "bandwidth", 32, 32), 0.5 * mapAt(wall, "bandwidth", 32, 32));
+}
+
 TEST(FrequencyMaps, TheWindowedPredictionPoolsTheGridUnderTheMeasurementsWindow)
 {
     // Stripes in focus on the left half, a constant on the right: the measurement's 64 px window mixes them,

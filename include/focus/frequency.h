@@ -45,8 +45,11 @@ struct FrequencyOptions {
 /// For every pixel of a grid of spacing grid_px, the light-field spectrum of its visible surface (the sample
 /// that makes it half opaque) is drawn from the input's Hann-windowed local spectrum over the pixels of that
 /// surface's layer, sheared to the plane in focus (§3.3.1), convolved with each occluder its double cone of lens
-/// rays meets in the depth map (§3.3.2, Fig. 5) and cut off by the aperture (§3.3.3). Each grid pixel speaks for
-/// the pixels of the four grid cells around it, which keep the largest ξ and σ² that reach them (§3.1).
+/// rays meets in the depth map (§3.3.2, Fig. 5) and cut off by the aperture (§3.3.3); where the cone passes
+/// the visible surface's own silhouette, the farther surface beside it too, seen through the visible one as an
+/// occluder (its ξ if wider: a blurred post's pixels show the sharp wall past its edges). Each grid pixel
+/// speaks for the pixels of the four grid cells around it, which keep the largest ξ and σ² that reach them
+/// (§3.1).
 /// What keeps it conservative where the input is all it knows: the input's pixels taken as box means of the
 /// radiance, whose power at the pixel scale the lens rays see undimmed (sinc² undone); power past the input's
 /// Nyquist frequency as much as its top octave holds (an antialiased input has lost it); an occluder's

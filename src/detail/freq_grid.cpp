@@ -55,13 +55,13 @@ WindowMasks windowMasks(const VisibleSurfaces& s, int x, int y, int n, double co
     return masks;
 }
 
-/// The spectrum of the visible surface around (x, y): the input's, over the pixels of its layer, as radiance
-/// rather than pixels, with the power its pixels could not hold.
-RadialSpectrum surfaceSpectrum(const VisibleSurfaces& s, const SpectrumWindow& window, int x, int y,
+/// The spectrum of a surface of CoC `coc_px` around (x, y): the input's, over the pixels of its layer, as
+/// radiance rather than pixels, with the power its pixels could not hold.
+RadialSpectrum surfaceSpectrum(const VisibleSurfaces& s, const SpectrumWindow& window, int x, int y, double coc_px,
                                double maxFrequency)
 {
     const int n = window.size();
-    const WindowMasks masks = windowMasks(s, x, y, n, s.coc_px[s.index(x, y)]);
+    const WindowMasks masks = windowMasks(s, x, y, n, coc_px);
     return withPowerPastNyquist(
         withoutPixelFilter(maskedPowerSpectrum(s.colour, window, x - n / 2, y - n / 2, masks.layer)), maxFrequency);
 }
@@ -97,43 +97,6 @@ struct RayAnalysis {
     const FrequencyOptions& options;
     int ringWindow_px;
 
-    GridPrediction operator()(int x, int y, std::atomic<long long>& occluderCount) const
-    {
-        const double xiMax = maxBandwidth(options);
-        const int footprint = options.grid_px - 1;
-        std::vector<FrequencySample> samples;
-        addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, xiMax),
-                          surfaces.coc_px[surfaces.index(x, y)], options.spectrumSamples, hashPixel(x, y, 0x5eed, 0));
-        const size_t surfaceSamples = samples.size();
-        const double surfaceVariance = lensVariance(samples);
-        const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, footprint);
-        std::vector<OccluderPart> parts;
-        for (size_t o = 0; o < occluders.size(); ++o) {
-            ConeCoverage coverage(surfaces, x, y, occluders[o].coc_px, footprint);
-            const double step = coverage.stepVariance(x, y, std::sqrt(2.0) * footprint);
-            const size_t before = samples.size();
-            addOccluder(samples, occluders[o].coc_px, occluders[o].contrast * step,
-                        blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
-                        hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
-            if (samples.size() > before)
-                parts.push_back({std::move(coverage), step, before, samples.size(), 0.0});
-        }
-        occluderCount += (long long)occluders.size();
-        // σ²: the surface as the occluders convolve it, and each occluder's step, convolved by those after it.
-        const double behind = lensVariance(samples.data(), samples.data() + surfaceSamples);
-        double variance = behind;
-        for (OccluderPart& part : parts) {
-            part.variance = lensVariance(samples.data() + part.first, samples.data() + part.last);
-            variance += part.variance;
-        }
-        GridPrediction p{x, y, std::min(imageBandwidth(samples, 0.98), xiMax), variance, {}, {}};
-        if (!parts.empty())
-            p.cellVariance = cellVariances(x, y, footprint, std::max(surfaceVariance, behind), surfaceVariance, parts);
-        if (ringWindow_px > 0)
-            p.rings = imageRings(samples, ringWindow_px, SpectrumWindow::ringsFor(ringWindow_px));
-        return p;
-    }
-
     /// An occluder whose step the samples hold: its layer's coverage, the step variance they were given for the
     /// whole footprint, where its samples lie and the variance they add at that step.
     struct OccluderPart {
@@ -142,6 +105,80 @@ struct RayAnalysis {
         size_t first, last;
         double variance;
     };
+
+    GridPrediction operator()(int x, int y, std::atomic<long long>& occluderCount) const
+    {
+        const int footprint = options.grid_px - 1;
+        const double coc = surfaces.coc_px[surfaces.index(x, y)];
+        const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, footprint);
+        occluderCount += (long long)occluders.size();
+        std::vector<FrequencySample> samples;
+        std::vector<OccluderPart> parts;
+        const SurfaceSamples surface = spectrumThrough(x, y, coc, occluders, samples, &parts);
+        // σ²: the surface as the occluders convolve it, and each occluder's step, convolved by those after it.
+        const double behind = lensVariance(samples.data(), samples.data() + surface.count);
+        double variance = behind;
+        for (OccluderPart& part : parts) {
+            part.variance = lensVariance(samples.data() + part.first, samples.data() + part.last);
+            variance += part.variance;
+        }
+        // ξ: the visible surface's, or the revealed one's where that is wider.
+        const std::vector<FrequencySample> past = revealedSpectrum(x, y, coc, occluders);
+        const double own = imageBandwidth(samples, 0.98), beyond = past.empty() ? 0.0 : imageBandwidth(past, 0.98);
+        const std::vector<FrequencySample>& widest = beyond > own ? past : samples;
+        GridPrediction p{x, y, std::min(std::max(own, beyond), maxBandwidth(options)), variance, {}, {}};
+        if (!parts.empty())
+            p.cellVariance =
+                cellVariances(x, y, footprint, std::max(surface.variance, behind), surface.variance, parts);
+        if (ringWindow_px > 0)
+            p.rings = imageRings(widest, ringWindow_px, SpectrumWindow::ringsFor(ringWindow_px));
+        return p;
+    }
+
+    /// How many samples the surface's spectrum took, and their variance over the lens before any occluder.
+    struct SurfaceSamples {
+        size_t count;
+        double variance;
+    };
+
+    /// samples (empty) ← the light-field spectrum at the plane in focus of the surface of CoC `coc_px` around
+    /// (x, y), convolved with each of `occluders` (§3.3), and with `parts`, the occluders' steps that reach the
+    /// footprint, where their samples lie.
+    SurfaceSamples spectrumThrough(int x, int y, double coc_px, const std::vector<Occluder>& occluders,
+                                   std::vector<FrequencySample>& samples, std::vector<OccluderPart>* parts) const
+    {
+        const double xiMax = maxBandwidth(options);
+        const int footprint = options.grid_px - 1;
+        addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, coc_px, xiMax), coc_px,
+                          options.spectrumSamples, hashPixel(x, y, 0x5eed, 0));
+        const SurfaceSamples surface{samples.size(), lensVariance(samples)};
+        for (size_t o = 0; o < occluders.size(); ++o) {
+            ConeCoverage coverage(surfaces, x, y, occluders[o].coc_px, footprint);
+            const double step = coverage.stepVariance(x, y, std::sqrt(2.0) * footprint);
+            const size_t before = samples.size();
+            addOccluder(samples, occluders[o].coc_px, occluders[o].contrast * step,
+                        blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
+                        hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
+            if (parts && samples.size() > before)
+                parts->push_back({std::move(coverage), step, before, samples.size(), 0.0});
+        }
+        return surface;
+    }
+
+    /// The spectrum of what lies past the visible surface's silhouette where that reaches the cone (empty if
+    /// nothing does): the lens rays that pass the surface's edge see the farther surface, through the surface
+    /// as an occluder (a blurred post before a sharp wall shows the wall's detail at the post's pixels). The
+    /// paper's primary ray sees its visible surface only (§3.3.2); the depth map knows the one beside it.
+    std::vector<FrequencySample> revealedSpectrum(int x, int y, double coc_px,
+                                                  const std::vector<Occluder>& occluders) const
+    {
+        std::vector<FrequencySample> past;
+        const auto edge = std::find_if(occluders.begin(), occluders.end(),
+                                       [&](const Occluder& o) { return sameLayer(o.coc_px, coc_px); });
+        if (edge != occluders.end())
+            spectrumThrough(x, y, edge->revealed_coc_px, occluders, past, nullptr);
+        return past;
+    }
 
     /// σ² at each pixel of the footprint of (x, y), row by row: the step variance of each occluder at the pixel
     /// itself rather than the largest over the footprint (the share of the cone an edge covers changes within

@@ -99,14 +99,17 @@ void OcclusionBuffer::add(const VisibleSurfaces& surfaces, int nearX, int nearY,
     }
     const size_t near = surfaces.index(nearX, nearY);
     std::vector<int>& tile = tiles_[size_t(nearY / kTile_px) * tilesX_ + nearX / kTile_px];
+    const double farCoc = surfaces.coc_px[surfaces.index(farX, farY)];
     // A pixel may be the near side of several discontinuities: it is one silhouette, of its largest step.
     for (int i : tile)
         if (silhouettes_[size_t(i)].x == nearX && silhouettes_[size_t(i)].y == nearY) {
-            silhouettes_[size_t(i)].contrast = std::max(silhouettes_[size_t(i)].contrast, contrast);
+            Silhouette& known = silhouettes_[size_t(i)];
+            if (contrast > known.contrast)
+                known.contrast = contrast, known.farCoc_px = farCoc;
             return;
         }
     tile.push_back(int(silhouettes_.size()));
-    silhouettes_.push_back({nearX, nearY, surfaces.depth[near], surfaces.coc_px[near], contrast});
+    silhouettes_.push_back({nearX, nearY, surfaces.depth[near], surfaces.coc_px[near], contrast, farCoc});
     reach_px_ = std::max(reach_px_, 0.5 * std::abs(surfaces.coc_px[near]) + 1.0);
 }
 
@@ -137,12 +140,13 @@ std::vector<Occluder> OcclusionBuffer::occludersOf(const VisibleSurfaces& surfac
     std::vector<Occluder> occluders;
     for (size_t first = 0; first < inside.size();) {
         size_t last = first;
-        double cocSum = 0.0, contrast = 0.0;
+        double cocSum = 0.0, contrast = -1.0, revealed = 0.0;
         for (; last < inside.size() && sameLayer(inside[first]->coc_px, inside[last]->coc_px); ++last) {
             cocSum += inside[last]->coc_px;
-            contrast = std::max(contrast, inside[last]->contrast);
+            if (inside[last]->contrast > contrast)
+                contrast = inside[last]->contrast, revealed = inside[last]->farCoc_px;
         }
-        occluders.push_back({cocSum / double(last - first), contrast});
+        occluders.push_back({cocSum / double(last - first), contrast, revealed});
         first = last;
     }
     return occluders;

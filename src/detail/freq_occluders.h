@@ -11,6 +11,7 @@ namespace focus::detail {
 struct Occluder {
     double coc_px;    ///< signed CoC diameter at its depth
     double contrast;  ///< Δ², the square of the radiance step across its silhouette (mean over channels)
+    double revealed_coc_px;  ///< signed CoC of what lies beside it and farther: the far side of its largest step
 };
 
 /// The pixels of one occluder's layer around a grid pixel, counted row by row, for the share of a nearby pixel's
@@ -47,7 +48,8 @@ public:
     /// along each axis (those a grid pixel is splatted over): silhouettes in front of its visible surface, or on
     /// it, inside the double cone of lens rays of one of those pixels — the disc of diameter |CoC| at the
     /// silhouette's depth around it, plus a pixel for the pixels' own extent. Silhouettes of one layer form one
-    /// occluder of their mean CoC and largest contrast (a Dirac in angle per depth, not per pixel of the edge).
+    /// occluder of their mean CoC and largest contrast (a Dirac in angle per depth, not per pixel of the edge),
+    /// revealing the far side of that largest step.
     std::vector<Occluder> occludersOf(const VisibleSurfaces& surfaces, int x, int y, int footprint_px) const;
 
     size_t silhouettes() const { return silhouettes_.size(); }
@@ -56,6 +58,7 @@ private:
     struct Silhouette {
         int x, y;
         double depth, coc_px, contrast;  ///< contrast: mean over channels of Δ²
+        double farCoc_px;                ///< the far side's CoC, of the largest step
     };
     static constexpr int kTile_px = 16;
     std::vector<Silhouette> silhouettes_;
