@@ -22,14 +22,21 @@ struct RefocusOptions {
     /// false: every pixel integrates `spp` stratified film-and-lens samples. true: §3.4's adaptive sampling.
     bool adaptive = false;
     int spp = 64;
-    /// Adaptive: the estimator's settings; `frequency.quality` is k of eq. 6, `maxLensSamples` its N_l.
-    FrequencyOptions frequency;
+    /// Adaptive: the estimator's settings; `frequency.quality` is k of eq. 6, `maxLensSamples` its N_l. A quarter
+    /// of the maps' frequency samples per spectrum (256): the maps only guide where the rays go, and the pilot
+    /// rays measure the variance again; refocus_bench finds the same rays at equal error with 256 as with 1024,
+    /// the maps in about half the time.
+    FrequencyOptions frequency = [] {
+        FrequencyOptions guide;
+        guide.spectrumSamples = 256;
+        return guide;
+    }();
     /// Adaptive: the reconstruction's constant number of neighbours (§3.4.3).
     int neighbours = 8;
     /// Adaptive: the least image-sample density, per square pixel, wherever ρ is lower. Below 1, pixels without
-    /// a sample of their own take their neighbours' values: where ρ is predicted low but the pixel sees more
-    /// (sharp background through a defocused post, whose own low bandwidth the estimator reads), that is bias no
-    /// ray count takes away — one sample per pixel at least keeps every pixel an unbiased estimate.
+    /// a sample of their own take their neighbours' values: ρ = 4ξ² is Nyquist's density for 98 % of the power,
+    /// and Gaussians over samples that sparse soften what is sharper, bias no ray count takes away — one sample
+    /// per pixel at least keeps every pixel an unbiased estimate.
     double minDensity = 1.0;
     /// Adaptive: the most rays a pixel traces before the variance they measure re-decides eq. 6's n (refine).
     int pilotRays = 16;

@@ -17,6 +17,7 @@ const std::vector<std::pair<std::string, std::string>> kFreqmapModifiers = {
     {"k", "quality k of eq. 6, n = k·(σ²)^(1/1.5); a target RMS error ε gives k = ε^(−4/3) (default 1000)"},
     {"ns", "most image samples per square pixel, N_s (default 4); bounds the bandwidth to √N_s/2"},
     {"nl", "most lens samples per pixel, N_l (default 2500)"},
+    {"spectrum", "frequency samples drawn per spectrum, 16–65536 (default 1024)"},
     {"z", "depth channel of a flat input (default Z, else depth.Z)"},
     {"png", "1: also write log-scaled previews IN_density.png and IN_lenssamples.png beside the input "
             "(Fig. 12(d)(e)); any other value is the previews' path prefix"},
@@ -27,7 +28,7 @@ bool readOptions(const focus::Modifiers& m, focus::FrequencyOptions& options, st
     options.samples.depthChannel = m.get("z");
     return m.getInt("grid", options.grid_px, &why) && m.getInt("window", options.window_px, &why)
            && m.getNumber("k", options.quality, &why) && m.getNumber("ns", options.maxImageDensity, &why)
-           && m.getInt("nl", options.maxLensSamples, &why);
+           && m.getInt("nl", options.maxLensSamples, &why) && m.getInt("spectrum", options.spectrumSamples, &why);
 }
 
 /// Where png=… puts the previews: beside the input file for png=1 (the working folder when the image came

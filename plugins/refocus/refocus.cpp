@@ -22,6 +22,7 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"grid", "adaptive=1: the estimator's grid spacing, px (default 4)"},
     {"ns", "adaptive=1: most image samples per square pixel, N_s (default 4)"},
     {"nl", "adaptive=1: the most n of eq. 6, N_l (default 2500)"},
+    {"spectrum", "adaptive=1: the estimator's frequency samples per spectrum (default 256)"},
     {"tolerance", "a point sample's depth half-thickness relative to its depth (default ½·tan 75° / f_px)"},
     {"seed", "the sample patterns' seed (default 0)"},
     {"z", "depth channel of a flat input (default Z, else depth.Z)"},
@@ -40,6 +41,7 @@ bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std:
                     && m.getInt("grid", options.frequency.grid_px, &why)
                     && m.getNumber("ns", options.frequency.maxImageDensity, &why)
                     && m.getInt("nl", options.frequency.maxLensSamples, &why)
+                    && m.getInt("spectrum", options.frequency.spectrumSamples, &why)
                     && m.getNumber("tolerance", options.depthTolerance, &why) && m.getInt("seed", seed, &why);
     options.adaptive = adaptive != 0;
     options.refine = refine != 0;

@@ -22,7 +22,8 @@ TEST(FreqmapCli, WritesTheFourMapsAndThePreviewsBesideTheInput)
     auto r = runFocustool({"--scene", sample("potmesil.json"), "--render:width=64:height=64:supersample=2",
                            "-o:type=float", dir + "/pin.exr"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    r = runFocustool({dir + "/pin.exr", kPotmesilLens, "--freqmap:grid=4:k=500:png=1", "-o", dir + "/maps.exr"});
+    r = runFocustool(
+        {dir + "/pin.exr", kPotmesilLens, "--freqmap:grid=4:k=500:spectrum=512:png=1", "-o", dir + "/maps.exr"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     OIIO::ImageBuf maps(dir + "/maps.exr");
     ASSERT_TRUE(maps.read(0, 0, true, OIIO::TypeFloat)) << maps.geterror();
@@ -51,7 +52,7 @@ TEST(FreqmapCli, ProblemsAreOneLineErrors)
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_NE(r.err.find("--lens"), std::string::npos) << r.err;
     for (const char* bad : {"--freqmap:grid=0", "--freqmap:window=24", "--freqmap:k=-1", "--freqmap:grid=two",
-                            "--freqmap:bogus=1"}) {
+                            "--freqmap:spectrum=8", "--freqmap:bogus=1"}) {
         r = runFocustool({"--samplescene:width=16:height=16", "--lens:focal=35:fstop=2:focus=2", bad});
         EXPECT_EQ(r.exitCode, 1) << bad;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
