@@ -140,7 +140,7 @@ std::vector<Occluder> OcclusionBuffer::occludersOf(const VisibleSurfaces& surfac
     std::vector<Occluder> occluders;
     for (size_t first = 0; first < inside.size();) {
         size_t last = first;
-        double cocSum = 0.0, contrast = -1.0, revealed = 0.0;
+        double cocSum = 0.0, contrast = 0.0, revealed = inside[first]->farCoc_px;
         for (; last < inside.size() && sameLayer(inside[first]->coc_px, inside[last]->coc_px); ++last) {
             cocSum += inside[last]->coc_px;
             if (inside[last]->contrast > contrast)
