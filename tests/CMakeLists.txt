@@ -14,6 +14,7 @@ file(GLOB FOCUS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.
 add_executable(focus_unit_tests ${FOCUS_UNIT_TESTS})
 target_link_libraries(focus_unit_tests PRIVATE focus_test_support GTest::gtest_main)
 target_compile_options(focus_unit_tests PRIVATE ${FOCUS_WARNINGS})
+target_precompile_headers(focus_unit_tests PRIVATE <gtest/gtest.h> <OpenImageIO/imagebufalgo.h> <cmath> <vector>)
 gtest_discover_tests(focus_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 file(GLOB FOCUS_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp)
@@ -21,6 +22,7 @@ if(FOCUS_CLI_TESTS)
   add_executable(focus_cli_tests ${FOCUS_CLI_TESTS})
   target_link_libraries(focus_cli_tests PRIVATE focus_test_support GTest::gtest_main)
   target_compile_options(focus_cli_tests PRIVATE ${FOCUS_WARNINGS})
+  target_precompile_headers(focus_cli_tests REUSE_FROM focus_unit_tests)
   # A command module loaded at run time through FOCUS_PLUGIN_PATH, to prove external plugins work.
   add_library(focus_test_plugin MODULE cli/hello_plugin.cpp)
   target_link_libraries(focus_test_plugin PRIVATE focus)
