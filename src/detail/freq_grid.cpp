@@ -97,11 +97,18 @@ struct RayAnalysis {
     const FrequencyOptions& options;
     int ringWindow_px;
 
-    /// An occluder whose step the samples hold: its layer's coverage, the step variance they were given for the
-    /// whole footprint, where its samples lie and the variance they add at that step.
-    struct OccluderPart {
+    /// An occluder as any surface behind it around (x, y) meets it: its layer's coverage of the footprint's cones,
+    /// the step variance that coverage gives the whole footprint, its visibility's spectrum.
+    struct OccluderView {
+        const Occluder& occluder;
         ConeCoverage coverage;
         double footprintStep;
+        RadialSpectrum blocker;
+    };
+
+    /// An occluder whose step the samples hold: its view, where its samples lie and the variance they add.
+    struct OccluderPart {
+        const OccluderView& view;
         size_t first, last;
         double variance;
     };
@@ -112,9 +119,17 @@ struct RayAnalysis {
         const double coc = surfaces.coc_px[surfaces.index(x, y)];
         const std::vector<Occluder> occluders = occlusion.occludersOf(surfaces, x, y, footprint);
         occluderCount += (long long)occluders.size();
+        std::vector<OccluderView> views;
+        views.reserve(occluders.size());
+        for (const Occluder& o : occluders) {
+            ConeCoverage coverage(surfaces, x, y, o.coc_px, footprint);
+            const double step = coverage.stepVariance(x, y, std::sqrt(2.0) * footprint);
+            views.push_back({o, std::move(coverage), step,
+                             blockerSpectrum(surfaces, window, x, y, o.coc_px, maxBandwidth(options))});
+        }
         std::vector<FrequencySample> samples;
         std::vector<OccluderPart> parts;
-        const SurfaceSamples surface = spectrumThrough(x, y, coc, occluders, samples, &parts);
+        const SurfaceSamples surface = spectrumThrough(x, y, coc, views, samples, &parts);
         // σ²: the surface as the occluders convolve it, and each occluder's step, convolved by those after it.
         const double behind = lensVariance(samples.data(), samples.data() + surface.count);
         double variance = behind;
@@ -123,7 +138,7 @@ struct RayAnalysis {
             variance += part.variance;
         }
         // ξ: the visible surface's, or the revealed one's where that is wider.
-        const std::vector<FrequencySample> past = revealedSpectrum(x, y, coc, occluders);
+        const std::vector<FrequencySample> past = revealedSpectrum(x, y, coc, views);
         const double own = imageBandwidth(samples, 0.98), beyond = past.empty() ? 0.0 : imageBandwidth(past, 0.98);
         const std::vector<FrequencySample>& widest = beyond > own ? past : samples;
         GridPrediction p{x, y, std::min(std::max(own, beyond), maxBandwidth(options)), variance, {}, {}};
@@ -142,25 +157,21 @@ struct RayAnalysis {
     };
 
     /// samples (empty) ← the light-field spectrum at the plane in focus of the surface of CoC `coc_px` around
-    /// (x, y), convolved with each of `occluders` (§3.3), and with `parts`, the occluders' steps that reach the
-    /// footprint, where their samples lie.
-    SurfaceSamples spectrumThrough(int x, int y, double coc_px, const std::vector<Occluder>& occluders,
+    /// (x, y), convolved with each occluder of `views` (§3.3), and with `parts`, the occluders' steps that
+    /// reach the footprint, where their samples lie.
+    SurfaceSamples spectrumThrough(int x, int y, double coc_px, const std::vector<OccluderView>& views,
                                    std::vector<FrequencySample>& samples, std::vector<OccluderPart>* parts) const
     {
-        const double xiMax = maxBandwidth(options);
-        const int footprint = options.grid_px - 1;
-        addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, coc_px, xiMax), coc_px,
+        addSurfaceSamples(samples, surfaceSpectrum(surfaces, window, x, y, coc_px, maxBandwidth(options)), coc_px,
                           options.spectrumSamples, hashPixel(x, y, 0x5eed, 0));
         const SurfaceSamples surface{samples.size(), lensVariance(samples)};
-        for (size_t o = 0; o < occluders.size(); ++o) {
-            ConeCoverage coverage(surfaces, x, y, occluders[o].coc_px, footprint);
-            const double step = coverage.stepVariance(x, y, std::sqrt(2.0) * footprint);
+        for (size_t o = 0; o < views.size(); ++o) {
+            const OccluderView& view = views[o];
             const size_t before = samples.size();
-            addOccluder(samples, occluders[o].coc_px, occluders[o].contrast * step,
-                        blockerSpectrum(surfaces, window, x, y, occluders[o].coc_px, xiMax), options.spectrumSamples,
-                        hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
+            addOccluder(samples, view.occluder.coc_px, view.occluder.contrast * view.footprintStep, view.blocker,
+                        options.spectrumSamples, hashPixel(x, y, 0x5eed, uint32_t(o + 1)));
             if (parts && samples.size() > before)
-                parts->push_back({std::move(coverage), step, before, samples.size(), 0.0});
+                parts->push_back({view, before, samples.size(), 0.0});
         }
         return surface;
     }
@@ -170,13 +181,14 @@ struct RayAnalysis {
     /// as an occluder (a blurred post before a sharp wall shows the wall's detail at the post's pixels). The
     /// paper's primary ray sees its visible surface only (§3.3.2); the depth map knows the one beside it.
     std::vector<FrequencySample> revealedSpectrum(int x, int y, double coc_px,
-                                                  const std::vector<Occluder>& occluders) const
+                                                  const std::vector<OccluderView>& views) const
     {
         std::vector<FrequencySample> past;
-        const auto edge = std::find_if(occluders.begin(), occluders.end(),
-                                       [&](const Occluder& o) { return sameLayer(o.coc_px, coc_px); });
-        if (edge != occluders.end())
-            spectrumThrough(x, y, edge->revealed_coc_px, occluders, past, nullptr);
+        const auto edge = std::find_if(views.begin(), views.end(), [&](const OccluderView& v) {
+            return sameLayer(v.occluder.coc_px, coc_px);
+        });
+        if (edge != views.end())
+            spectrumThrough(x, y, edge->occluder.revealed_coc_px, views, past, nullptr);
         return past;
     }
 
@@ -196,9 +208,9 @@ struct RayAnalysis {
                 bool reached = false;
                 for (const OccluderPart& part : parts) {
                     // Reach √½: where in its pixel the silhouette lies.
-                    const double step = part.coverage.stepVariance(px, py, std::sqrt(0.5));
+                    const double step = part.view.coverage.stepVariance(px, py, std::sqrt(0.5));
                     reached |= step > 0.0;
-                    steps += part.variance / part.footprintStep * step;
+                    steps += part.variance / part.view.footprintStep * step;
                 }
                 cell.push_back(float(reached ? behind + steps : surfaceVariance));
             }
