@@ -1,14 +1,19 @@
 #include "detail/refocus_adaptive.h"
 
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/parallel.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "detail/gaussian_splat.h"
 #include "detail/importance_sampling.h"
 #include "detail/parallel.h"
+#include "detail/reconstruction_check.h"
+#include "focus/defocus.h"
 
 namespace focus::detail {
 
@@ -19,6 +24,12 @@ namespace {
 /// so a sixteenth of it is rarely more than the truth; but a pilot of a few rays can miss a small bright source
 /// over the lens entirely (a highlight a thousandth of the disc), which the spectrum's energy does not miss.
 constexpr double kPredictionFloor = 1.0 / 16.0;
+/// How often the samples are checked against the proxy and drawn again: the pixels given their own samples change
+/// their neighbours' fits, which the next check sees (potmesil: 98 pixels, then 26, then 3). refocus_bench, Weta at
+/// k=1000: 5.0× fewer rays than uniform after one check, 6.5× after two, 6.6× after three.
+constexpr int kReconstructionChecks = 2;
+/// The share of a proxy pixel's value its reconstruction may miss by even where the estimate is noiseless.
+constexpr double kProxyRelativeTolerance = 1e-3;
 
 /// Channel `name` of the frequency maps at pixel (x, y), clamped to the maps' data window.
 class MapReader {
@@ -68,6 +79,71 @@ int estimatePixel(const DeepRayMarcher& marcher, const Imath::V2i& p, const Pixe
     return wanted;
 }
 
+/// The proxy's R, G, B (those it has) as floats in memory covering roi (black where the proxy has no pixels);
+/// uninitialised where it has none of them.
+OIIO::ImageBuf colourOf(const OIIO::ImageBuf& proxy, OIIO::ROI roi, int nthreads)
+{
+    std::vector<int> order;
+    for (const char* name : {"R", "G", "B"})
+        if (proxy.spec().channelindex(name) >= 0)
+            order.push_back(proxy.spec().channelindex(name));
+    if (order.empty())
+        return {};
+    const OIIO::ImageBuf colour = OIIO::ImageBufAlgo::channels(proxy, int(order.size()), order, {}, {}, false, nthreads);
+    roi.chbegin = 0, roi.chend = int(order.size());
+    OIIO::ImageBuf covering(OIIO::ImageSpec(roi, OIIO::TypeFloat));
+    OIIO::ImageBufAlgo::paste(covering, roi.xbegin, roi.ybegin, 0, 0, colour, roi, nthreads);
+    return covering;
+}
+
+/// §3.4.1's image samples: max(ρ, options.minDensity) per pixel, hierarchically stratified. With
+/// options.checkReconstruction, a pixel the reconstruction from them would miss, on a defocused proxy of the result
+/// (defocus() with its defaults: a disc), by a mean square beyond the noise its own estimate is
+/// predicted to carry (eq. 6: σ²/n, plus (10⁻³ of its value)²), draws a sample of its own (kReconstructionChecks
+/// times over). That keeps the bias of sharing within the noise where the maps' ρ is blind to edges
+/// (reconstruction_check.h).
+bool drawSamples(ImageSamples& image, const OIIO::ImageBuf& deepSrc, const Lens& lens, const RefocusOptions& options,
+                 const MapReader& density, const MapReader& lensVariance, const MapReader& lensSamples,
+                 OIIO::ROI roi, int nthreads, std::string* error)
+{
+    std::vector<char> ownSample(size_t(roi.npixels()), 0);  // where the proxy asked for one
+    auto at = [&](int x, int y) { return size_t(y - roi.ybegin) * size_t(roi.width()) + size_t(x - roi.xbegin); };
+    auto densityAt = [&](int x, int y) {
+        return std::max({density(x, y), options.minDensity, ownSample[at(x, y)] ? 1.0 : 0.0});
+    };
+    image = drawImageSamples(densityAt, roi, nthreads);
+    if (!options.checkReconstruction || image.pixels.size() == size_t(roi.npixels()))
+        return true;  // every pixel holds a sample of its own: nothing is rebuilt from others
+    DefocusOptions disc;  // the defaults: a disc, the fft method
+    disc.depthChannel = options.samples.depthChannel;
+    disc.depth = options.samples.depth;
+    OIIO::ImageBuf proxy;
+    if (!defocus(proxy, deepSrc, lens, disc, {}, nthreads)) {
+        *error = proxy.geterror();
+        return false;
+    }
+    const OIIO::ImageBuf colour = colourOf(proxy, roi, nthreads);
+    if (!colour.initialized())
+        return true;
+    auto tolerance = [&](int x, int y) {
+        const float* value = static_cast<const float*>(colour.pixeladdr(x, y));
+        const double largest = std::abs(*std::max_element(value, value + colour.nchannels(),
+                                                          [](float a, float b) { return std::abs(a) < std::abs(b); }));
+        const double noise = lensVariance(x, y) / std::max(1.0, lensSamples(x, y));
+        return noise + std::pow(kProxyRelativeTolerance * largest, 2);
+    };
+    for (int check = 0; check < kReconstructionChecks; ++check) {
+        const std::vector<Imath::V2i> missed =
+            missedByReconstruction(colour, image, options.neighbours, tolerance, roi, nthreads);
+        if (missed.empty())
+            break;
+        for (const Imath::V2i& p : missed)
+            ownSample[at(p.x, p.y)] = 1;
+        image = drawImageSamples(densityAt, roi, nthreads);
+    }
+    return true;
+}
+
 }  // namespace
 
 bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const DeepRayMarcher& marcher,
@@ -82,9 +158,12 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
         return false;
     }
     const MapReader density(maps, "density"), lensSamples(maps, "lenssamples"), lensVariance(maps, "lensvariance");
-    // §3.4.1: image samples with density ρ (eq. 5), hierarchically stratified.
-    const ImageSamples image = drawImageSamples(
-        [&](int x, int y) { return std::max(density(x, y), options.minDensity); }, roi, nthreads);
+    ImageSamples image;
+    std::string why;
+    if (!drawSamples(image, deepSrc, lens, options, density, lensVariance, lensSamples, roi, nthreads, &why)) {
+        out.errorfmt("{}", why);
+        return false;
+    }
     const size_t nch = marcher.channels().size();
     std::vector<Imath::V2d> positions(image.pixels.size());
     std::vector<float> values(image.pixels.size() * nch);
@@ -103,7 +182,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
         }
         rays += rowRays;
     });
-    // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted.
+    // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted (a quadratic fit where sparse).
     gaussianReconstruct(out, positions, values, options.neighbours, roi, nthreads);
     stats.image_samples = image.total();
     stats.lens_rays = rays;

@@ -170,6 +170,55 @@ TEST(Refocus, AdaptiveReachesTheUniformErrorWithFewerLensRays)
     EXPECT_LT(a.lens_rays, u.lens_rays);
 }
 
+TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
+{
+    // Squares 16 px wide nearly in focus (CoC radius 1.2 px), beside a ramp blurred to a radius of 6 px: the
+    // checker's power lies mostly below ρ = 4ξ² = 1, its edges above. Sampled a quarter as densely and rebuilt,
+    // the edges soften, a bias no ray count takes back; the check against a defocused proxy gives the pixels
+    // along them their own samples, and the rest still share theirs.
+    const focus::Lens lens = focus::test::smallFilmLens();
+    const float nearZ = float(focus::test::depthForCocRadius(lens, -6.0, 64));
+    const float checkerZ = float(focus::test::depthForCocRadius(lens, 1.2, 64));
+    const OIIO::ImageBuf deep = focus::test::makeDeep(64, 64, [&](int x, int y) {
+        std::vector<focus::test::DeepValues> list;
+        if (x < 32) {
+            const float v = ((x / 16) + (y / 16)) % 2 ? 0.9f : 0.1f;
+            list.push_back({v, v, v, 1.0f, checkerZ, checkerZ});
+        } else {
+            list.push_back({0.1f + 0.02f * (x - 32), 0.5f, 0.3f, 1.0f, nearZ, nearZ});
+        }
+        return list;
+    });
+    const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
+    focus::RefocusOptions unchecked = adaptive(1000.0), own = adaptive(1000.0);
+    unchecked.checkReconstruction = false;
+    own.minDensity = 1.0;
+    focus::RefocusStats c, u, o;
+    const double checkedRmse = rmse(refocused(deep, lens, adaptive(1000.0), &c), reference);
+    const double uncheckedRmse = rmse(refocused(deep, lens, unchecked, &u), reference);
+    const double ownRmse = rmse(refocused(deep, lens, own, &o), reference);
+    std::cout << "[ refocus ] sharp checker beside a blurred ramp, k=1000, RMSE against uniform spp=1024: "
+              << "checked " << checkedRmse << " (" << c.image_samples << " image samples, " << c.lens_rays
+              << " rays), unchecked " << uncheckedRmse << " (" << u.image_samples << ", " << u.lens_rays
+              << "), every pixel its own " << ownRmse << " (" << o.image_samples << ", " << o.lens_rays << ")\n";
+    EXPECT_LT(checkedRmse, 0.8 * uncheckedRmse);
+    EXPECT_LE(checkedRmse, ownRmse);
+    EXPECT_LT(c.lens_rays, o.lens_rays);
+}
+
+TEST(Refocus, AdaptiveCoversTheDisplayWindowOfADeepImageWithASmallerDataWindow)
+{
+    // The proxy the check rebuilds covers the display window too: black where the data window has no pixels.
+    const focus::Scene scene = loadSample("edges.json");
+    const OIIO::ImageBuf full = deepRender(scene, 96, 64);
+    OIIO::ImageBuf deep = OIIO::ImageBufAlgo::crop(full, OIIO::ROI(20, 80, 10, 50));
+    ASSERT_TRUE(deep.deep()) << deep.geterror();
+    const OIIO::ImageBuf out = refocused(deep, sceneLens(scene, 1.4, 3.0), adaptive(100.0));
+    EXPECT_EQ(out.roi(), OIIO::ROI(0, 96, 0, 64, 0, 1, 0, 4));
+    EXPECT_EQ(out.getchannel(5, 5, 0, 3), 0.0f);    // far from the data
+    EXPECT_GT(out.getchannel(50, 30, 0, 3), 0.99f);  // inside it: opaque
+}
+
 TEST(Refocus, APixelsRaysMeasureTheVarianceOverItsAreaAndTheLens)
 {
     // A white half-plane (x < 32) blurred to a radius of 4 px over a black background in focus: the rays of

@@ -34,10 +34,13 @@ struct RefocusOptions {
     /// Adaptive: the reconstruction's constant number of neighbours (§3.4.3).
     int neighbours = 8;
     /// Adaptive: the least image-sample density, per square pixel, wherever ρ is lower. Below 1, pixels without
-    /// a sample of their own take their neighbours' values: ρ = 4ξ² is Nyquist's density for 98 % of the power,
-    /// and Gaussians over samples that sparse soften what is sharper, bias no ray count takes away — one sample
-    /// per pixel at least keeps every pixel an unbiased estimate.
-    double minDensity = 1.0;
+    /// a sample of their own are rebuilt from their neighbours' (gaussian_splat.h), rays shared between pixels;
+    /// 1 keeps every pixel an unbiased estimate of its own. Sparser than a quarter, the shared samples' noise and
+    /// the fits' bias cost more than the rays saved (refocus_bench: potmesil k=1000 2.4× at 0.1, 3.5× at 0.25).
+    double minDensity = 0.25;
+    /// Adaptive, minDensity < 1: a pixel whose reconstruction from the drawn samples would miss a defocused proxy
+    /// of the result by more than its estimate's predicted noise draws a sample of its own (reconstruction_check.h).
+    bool checkReconstruction = true;
     /// Adaptive: the most rays a pixel traces before the variance they measure re-decides eq. 6's n (refine).
     int pilotRays = 16;
     /// Adaptive: true (default) refines n by the pilot rays' measured variance; false traces the predicted n.
@@ -65,8 +68,10 @@ struct RefocusOptions {
 /// pixel; pixels draw max(ρ, minDensity) image samples by a hierarchical (Bayer-ordered) threshold; a pixel's m
 /// samples are its value's estimate, m·⌈n/m⌉ rays over its area and the lens (the box its reference value
 /// integrates), of which at most pilotRays are traced first and, with `refine`, the variance they measure
-/// (no less than σ²/16) sets n by eq. 6 once more; each pixel is then the Gaussian-weighted mean of its
-/// `neighbours` nearest estimates (σ 0.2–0.7 of their spacing: a pixel with its own keeps it).
+/// (no less than σ²/16) sets n by eq. 6 once more; with checkReconstruction, pixels whose reconstruction would
+/// miss a defocus() of deepSrc by more than σ²/n draw their own sample first. Each pixel is then rebuilt from its
+/// `neighbours` nearest estimates: their Gaussian-weighted mean where they are dense (σ 0.2–0.7 of their spacing:
+/// a pixel with its own keeps it), a Gaussian-weighted quadratic fit over twice as many where sparse.
 ///
 /// Output: the colour and alpha channels of deepSrc (all but Z and ZBack), premultiplied, float, covering `roi`
 /// (default: deepSrc's display window), its display window and metadata deepSrc's.

@@ -16,7 +16,9 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"spp", "adaptive=0: lens rays per pixel (default 64)"},
     {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) rays per pixel, shared by its image samples (default 1000)"},
     {"neighbours", "adaptive=1: samples each pixel's Gaussian reconstruction weighs (default 8)"},
-    {"mindensity", "adaptive=1: the least image samples per square pixel (default 1: every pixel its own)"},
+    {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25; 1: every pixel its own)"},
+    {"check", "adaptive=1: 1 = pixels a defocused proxy shows the reconstruction would miss get their own sample "
+              "(default); 0 = ρ alone"},
     {"pilot", "adaptive=1: most rays a pixel traces before their measured variance re-decides n (default 16)"},
     {"refine", "adaptive=1: 1 = n by the pilot's measured variance, the prediction/16 a floor (default); 0 = as predicted"},
     {"grid", "adaptive=1: the estimator's grid spacing, px (default 4)"},
@@ -30,7 +32,7 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
 
 bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std::string& why)
 {
-    int adaptive = 0, seed = 0, refine = 1;
+    int adaptive = 0, seed = 0, refine = 1, check = 1;
     options.samples.depthChannel = m.get("z");
     options.frequency.samples = options.samples;
     const bool ok = m.getInt("adaptive", adaptive, &why) && m.getInt("spp", options.spp, &why)
@@ -38,6 +40,7 @@ bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std:
                     && m.getInt("neighbours", options.neighbours, &why)
                     && m.getNumber("mindensity", options.minDensity, &why)
                     && m.getInt("pilot", options.pilotRays, &why) && m.getInt("refine", refine, &why)
+                    && m.getInt("check", check, &why)
                     && m.getInt("grid", options.frequency.grid_px, &why)
                     && m.getNumber("ns", options.frequency.maxImageDensity, &why)
                     && m.getInt("nl", options.frequency.maxLensSamples, &why)
@@ -45,6 +48,7 @@ bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std:
                     && m.getNumber("tolerance", options.depthTolerance, &why) && m.getInt("seed", seed, &why);
     options.adaptive = adaptive != 0;
     options.refine = refine != 0;
+    options.checkReconstruction = check != 0;
     options.seed = uint32_t(seed);
     return ok;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <utility>
 
 #include "detail/parallel.h"
@@ -18,6 +19,33 @@ constexpr double kPi = 3.14159265358979323846;
 /// own value to 10⁻⁷ of a neighbour's, which must hold next to highlights thousands of times brighter), rising to
 /// 0.7 at s = 2 px and beyond (where the ramps of blurred edges must come back smooth rather than blocky).
 double spread(double spacing) { return std::clamp(0.2 + 0.5 * (spacing - 1.0), 0.2, 0.7); }
+
+/// From this spacing of the K nearest on (about one sample in two pixels or fewer), a pixel is rebuilt by the
+/// quadratic fit: a Gaussian mean of samples that sparse is a blur of the image by the Gaussian itself (at
+/// ρ = 4ξ², σ = 0.7 spacings attenuates content at ξ by e^(−π²·0.49/2) ≈ 0.09).
+constexpr double kSparseSpacing_px = 1.5;
+/// The fit's Gaussian σ over the spacing of its 2K nearest samples.
+constexpr double kFitSpread = 0.7;
+
+/// The share of a disc of radius r on its centre's side of a line d ≥ 0 from the centre.
+double insideLine(double d, double r)
+{
+    if (d >= r)
+        return 1.0;
+    return 1.0 - (r * r * std::acos(d / r) - d * std::sqrt(r * r - d * d)) / (kPi * r * r);
+}
+
+/// The local sample spacing 1/√ρ from the k nearest, ρ = k / A, A the area of their disc (radius r_k) within roi
+/// (§3.4.3; the four edges' shares multiplied): beside the image's edge the disc's outer part holds no samples,
+/// which would read as a sparser image and blur the pixels of the border. `nearest` sorted by distance.
+double spacingOf(const std::vector<std::pair<double, uint32_t>>& nearest, size_t k, const Imath::V2d& centre,
+                 const OIIO::ROI& roi)
+{
+    const double r2 = nearest[k - 1].first, r = std::sqrt(r2);
+    const double share = insideLine(centre.x - roi.xbegin, r) * insideLine(roi.xend - centre.x, r)
+                         * insideLine(centre.y - roi.ybegin, r) * insideLine(roi.yend - centre.y, r);
+    return std::sqrt(kPi * r2 * share / double(k));
+}
 
 /// The samples binned in square cells, for the nearest-neighbour search.
 class SampleGrid {
@@ -44,7 +72,6 @@ public:
     int cellX(double x) const { return std::clamp(int(std::floor((x - x0_) / cell_)), 0, nx_ - 1); }
     int cellY(double y) const { return std::clamp(int(std::floor((y - y0_) / cell_)), 0, ny_ - 1); }
     int rings() const { return std::max(nx_, ny_); }
-    double cell() const { return cell_; }
 
     /// Calls f(sample) for every sample of cell (cx, cy), nothing outside the grid.
     template <class F>
@@ -57,6 +84,39 @@ public:
             f(members_[m]);
     }
 
+    /// nearest ← the `count` samples nearest `centre` (fewer if there are not so many), as (d², sample) sorted by
+    /// distance, ties by sample.
+    void nearest(const std::vector<Imath::V2d>& positions, const Imath::V2d& centre, size_t count,
+                 std::vector<std::pair<double, uint32_t>>& nearest) const
+    {
+        nearest.clear();  // kept sorted: at most a few dozen, where insertion beats a heap
+        auto consider = [&](uint32_t i) {
+            const std::pair<double, uint32_t> candidate((positions[i] - centre).length2(), i);
+            if (nearest.size() == count && !(candidate < nearest.back()))
+                return;
+            if (nearest.size() < count)
+                nearest.push_back(candidate);
+            size_t slot = nearest.size() - 1;
+            for (; slot > 0 && candidate < nearest[slot - 1]; --slot)
+                nearest[slot] = nearest[slot - 1];
+            nearest[slot] = candidate;
+        };
+        // Ring r of cells around the centre's: any sample past it is at least r cells away.
+        const int cx = cellX(centre.x), cy = cellY(centre.y);
+        for (int r = 0; r <= rings(); ++r) {
+            for (int dy = -r; dy <= r; ++dy) {
+                const bool edgeRow = std::abs(dy) == r;
+                for (int dx = -r; dx <= r; dx += edgeRow ? 1 : 2 * r)
+                    forCell(cx + dx, cy + dy, consider);
+                if (r == 0)
+                    break;
+            }
+            const double reach = r * cell_;
+            if (nearest.size() == count && nearest.back().first <= reach * reach)
+                break;
+        }
+    }
+
 private:
     int index(int cx, int cy) const { return cy * nx_ + cx; }
 
@@ -65,62 +125,149 @@ private:
     std::vector<uint32_t> first_, members_;
 };
 
+/// The weights h_i of a Gaussian-weighted least-squares quadratic about `centre` evaluated there (the local
+/// polynomial regression's equivalent kernel: Σ h_i v_i is the fitted quadratic's constant term, and it
+/// reproduces every quadratic exactly, where a Gaussian mean is biased by σ²/2·∇²). False where the samples do
+/// not determine a quadratic (too few, or nearly on one conic), for the Gaussian mean to take over.
+bool quadraticWeights(const std::vector<std::pair<double, uint32_t>>& nearest, const std::vector<Imath::V2d>& positions,
+                      const Imath::V2d& centre, double spacing, std::vector<double>& h)
+{
+    constexpr int kTerms = 6;
+    const double sigma = kFitSpread * spacing;
+    double normal[kTerms][kTerms] = {};
+    auto basis = [&](uint32_t i, double f[kTerms]) {
+        const double dx = (positions[i].x - centre.x) / spacing, dy = (positions[i].y - centre.y) / spacing;
+        f[0] = 1.0, f[1] = dx, f[2] = dy, f[3] = dx * dx, f[4] = dx * dy, f[5] = dy * dy;
+    };
+    h.resize(nearest.size());
+    for (size_t s = 0; s < nearest.size(); ++s) {
+        h[s] = std::exp(-nearest[s].first / (2.0 * sigma * sigma));
+        double f[kTerms];
+        basis(nearest[s].second, f);
+        for (int r = 0; r < kTerms; ++r)
+            for (int c = 0; c <= r; ++c)
+                normal[r][c] += h[s] * f[r] * f[c];
+    }
+    // Cholesky, normal = L·Lᵀ in place (lower triangle); a pivot under 10⁻⁸ of the weights' sum: singular.
+    const double smallest = 1e-8 * normal[0][0];
+    for (int c = 0; c < kTerms; ++c) {
+        for (int k = 0; k < c; ++k)
+            normal[c][c] -= normal[c][k] * normal[c][k];
+        if (!(normal[c][c] > smallest))
+            return false;
+        normal[c][c] = std::sqrt(normal[c][c]);
+        for (int r = c + 1; r < kTerms; ++r) {
+            for (int k = 0; k < c; ++k)
+                normal[r][c] -= normal[r][k] * normal[c][k];
+            normal[r][c] /= normal[c][c];
+        }
+    }
+    // w = normal⁻¹·e₀ (forward, then back substitution); h_i = g_i·(w·f_i).
+    double w[kTerms] = {1.0 / normal[0][0]};
+    for (int r = 1; r < kTerms; ++r) {
+        double sum = 0.0;
+        for (int k = 0; k < r; ++k)
+            sum -= normal[r][k] * w[k];
+        w[r] = sum / normal[r][r];
+    }
+    for (int r = kTerms - 1; r >= 0; --r) {
+        for (int k = r + 1; k < kTerms; ++k)
+            w[r] -= normal[k][r] * w[k];
+        w[r] /= normal[r][r];
+    }
+    for (size_t s = 0; s < nearest.size(); ++s) {
+        double f[kTerms];
+        basis(nearest[s].second, f);
+        double dot = 0.0;
+        for (int r = 0; r < kTerms; ++r)
+            dot += w[r] * f[r];
+        h[s] *= dot;
+    }
+    return true;
+}
+
+/// pixel[c] ← Σ h_i v_ic, within the range of the samples' v_c: a quadratic's overshoot beside an edge the samples
+/// straddle (a ring, or a negative value) stays inside what they saw.
+void fitted(const std::vector<std::pair<double, uint32_t>>& nearest, const std::vector<double>& h,
+            const std::vector<float>& values, int nch, float* pixel)
+{
+    for (int c = 0; c < nch; ++c) {
+        double sum = 0.0;
+        float low = values[size_t(nearest[0].second) * nch + c], high = low;
+        for (size_t s = 0; s < nearest.size(); ++s) {
+            const float v = values[size_t(nearest[s].second) * nch + c];
+            sum += h[s] * v;
+            low = std::min(low, v), high = std::max(high, v);
+        }
+        pixel[c] = std::clamp(float(sum), low, high);
+    }
+}
+
+/// pixel ← Σ g·v / Σ g over the k nearest, g = exp(−d²/2σ²), σ = spread(spacing)·spacing.
+void gaussianMean(const std::vector<std::pair<double, uint32_t>>& nearest, size_t k, double spacing,
+                  const std::vector<float>& values, int nch, double* sum, float* pixel)
+{
+    const double sigma = std::max(spread(spacing) * spacing, 1e-3);
+    std::fill(sum, sum + nch, 0.0);
+    double weights = 0.0;
+    for (size_t s = 0; s < k; ++s) {
+        const double g = std::exp(-nearest[s].first / (2.0 * sigma * sigma));
+        weights += g;
+        for (int c = 0; c < nch; ++c)
+            sum[c] += g * values[size_t(nearest[s].second) * nch + c];
+    }
+    for (int c = 0; c < nch; ++c)
+        pixel[c] = float(sum[c] / weights);
+}
+
 }  // namespace
+
+struct ScatteredSamples::Grid : SampleGrid {
+    using SampleGrid::SampleGrid;
+};
+
+ScatteredSamples::ScatteredSamples(const std::vector<Imath::V2d>& positions, const std::vector<float>& values, int nch,
+                                   int neighbours, const OIIO::ROI& roi)
+    : positions_(positions), values_(values), nch_(nch), k_(size_t(std::max(1, neighbours))), roi_(roi)
+{
+    // Cells holding about `neighbours` samples on average, so a few rings find them.
+    const double density = double(positions.size()) / std::max(1.0, double(roi.npixels()));
+    grid_ = std::make_unique<Grid>(positions, roi, std::clamp(std::sqrt(double(k_) / std::max(density, 1e-6)), 1.0,
+                                                              64.0));
+}
+
+ScatteredSamples::~ScatteredSamples() = default;
+
+void ScatteredSamples::rebuild(int x, int y, float* pixel, Scratch& scratch) const
+{
+    const Imath::V2d centre(x + 0.5, y + 0.5);
+    grid_->nearest(positions_, centre, k_, scratch.nearest);
+    if (scratch.nearest.empty()) {
+        std::fill(pixel, pixel + nch_, 0.0f);
+        return;
+    }
+    const size_t k = std::min(k_, scratch.nearest.size());
+    const double spacing = spacingOf(scratch.nearest, k, centre, roi_);
+    if (k == k_ && spacing >= kSparseSpacing_px) {
+        std::vector<std::pair<double, uint32_t>>& wider = scratch.wider;
+        grid_->nearest(positions_, centre, 2 * k_, wider);
+        if (quadraticWeights(wider, positions_, centre, spacingOf(wider, wider.size(), centre, roi_), scratch.h)) {
+            fitted(wider, scratch.h, values_, nch_, pixel);
+            return;
+        }
+    }
+    scratch.sum.resize(size_t(nch_));
+    gaussianMean(scratch.nearest, k, spacing, values_, nch_, scratch.sum.data(), pixel);
+}
 
 void gaussianReconstruct(OIIO::ImageBuf& dst, const std::vector<Imath::V2d>& positions,
                          const std::vector<float>& values, int neighbours, OIIO::ROI roi, int nthreads)
 {
-    const int nch = dst.nchannels();
-    // Cells holding about `neighbours` samples on average, so a few rings find them.
-    const double density = double(positions.size()) / std::max(1.0, double(roi.npixels()));
-    const SampleGrid grid(positions, roi, std::clamp(std::sqrt(neighbours / std::max(density, 1e-6)), 1.0, 64.0));
-    const size_t k = size_t(std::max(1, neighbours));
-    OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y64) {
-        const int y = int(y64);
-        std::vector<std::pair<double, uint32_t>> nearest;  // (d², sample), a max-heap of the k nearest
-        std::vector<double> sum(static_cast<size_t>(nch));
-        for (int x = roi.xbegin; x < roi.xend; ++x) {
-            const Imath::V2d centre(x + 0.5, y + 0.5);
-            const int cx = grid.cellX(centre.x), cy = grid.cellY(centre.y);
-            nearest.clear();
-            auto consider = [&](uint32_t i) {
-                const std::pair<double, uint32_t> candidate((positions[i] - centre).length2(), i);
-                if (nearest.size() < k) {
-                    nearest.push_back(candidate);
-                    std::push_heap(nearest.begin(), nearest.end());
-                } else if (candidate < nearest.front()) {
-                    std::pop_heap(nearest.begin(), nearest.end());
-                    nearest.back() = candidate;
-                    std::push_heap(nearest.begin(), nearest.end());
-                }
-            };
-            // Ring r of cells around the centre's: any sample past it is at least r cells away.
-            for (int r = 0; r <= grid.rings(); ++r) {
-                for (int dy = -r; dy <= r; ++dy)
-                    for (int dx = -r; dx <= r; ++dx)
-                        if (std::max(std::abs(dx), std::abs(dy)) == r)
-                            grid.forCell(cx + dx, cy + dy, consider);
-                const double reach = r * grid.cell();
-                if (nearest.size() == k && nearest.front().first <= reach * reach)
-                    break;
-            }
-            std::fill(sum.begin(), sum.end(), 0.0);
-            double weights = 0.0;
-            if (!nearest.empty()) {
-                // σ ∝ 1/√ρ, the local spacing, ρ = K/(π r_K²) the density of the K nearest (§3.4.3).
-                const double spacing = std::sqrt(kPi * nearest.front().first / double(nearest.size()));
-                const double sigma = std::max(spread(spacing) * spacing, 1e-3);
-                for (const auto& [d2, i] : nearest) {
-                    const double g = std::exp(-d2 / (2.0 * sigma * sigma));
-                    weights += g;
-                    for (int c = 0; c < nch; ++c)
-                        sum[size_t(c)] += g * values[size_t(i) * nch + c];
-                }
-            }
-            float* pixel = static_cast<float*>(dst.pixeladdr(x, y));
-            for (int c = 0; c < nch; ++c)
-                pixel[c] = weights > 0.0 ? float(sum[size_t(c)] / weights) : 0.0f;
-        }
+    const ScatteredSamples samples(positions, values, dst.nchannels(), neighbours, roi);
+    OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y) {
+        ScatteredSamples::Scratch scratch;
+        for (int x = roi.xbegin; x < roi.xend; ++x)
+            samples.rebuild(x, int(y), static_cast<float*>(dst.pixeladdr(x, int(y))), scratch);
     }, parallelItems(nthreads));
 }
 
