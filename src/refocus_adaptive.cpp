@@ -92,7 +92,7 @@ OIIO::ImageBuf colourOf(const OIIO::ImageBuf& proxy, OIIO::ROI roi, int nthreads
     const OIIO::ImageBuf colour = OIIO::ImageBufAlgo::channels(proxy, int(order.size()), order, {}, {}, false, nthreads);
     roi.chbegin = 0, roi.chend = int(order.size());
     OIIO::ImageBuf covering(OIIO::ImageSpec(roi, OIIO::TypeFloat));
-    OIIO::ImageBufAlgo::paste(covering, roi.xbegin, roi.ybegin, 0, 0, colour, roi, nthreads);
+    OIIO::ImageBufAlgo::paste(covering, 0, 0, 0, 0, colour, roi, nthreads);  // (0, 0): no offset
     return covering;
 }
 

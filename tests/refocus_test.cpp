@@ -86,6 +86,23 @@ float largestDifference(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
     return worst;
 }
 
+/// 64 × 64: squares 16 px wide nearly in focus (CoC radius 1.2 px) left, a ramp blurred to a radius of 6 px right.
+OIIO::ImageBuf checkerBesideBlurredRamp(const focus::Lens& lens)
+{
+    const float nearZ = float(focus::test::depthForCocRadius(lens, -6.0, 64));
+    const float checkerZ = float(focus::test::depthForCocRadius(lens, 1.2, 64));
+    return focus::test::makeDeep(64, 64, [&](int x, int y) {
+        std::vector<focus::test::DeepValues> list;
+        if (x < 32) {
+            const float v = ((x / 16) + (y / 16)) % 2 ? 0.9f : 0.1f;
+            list.push_back({v, v, v, 1.0f, checkerZ, checkerZ});
+        } else {
+            list.push_back({0.1f + 0.02f * (x - 32), 0.5f, 0.3f, 1.0f, nearZ, nearZ});
+        }
+        return list;
+    });
+}
+
 TEST(Refocus, ATinyApertureGivesTheFlattenedDeepImage)
 {
     // Points and volumes, overlapping and not, some half transparent; and a rendered deep image.
@@ -172,23 +189,11 @@ TEST(Refocus, AdaptiveReachesTheUniformErrorWithFewerLensRays)
 
 TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
 {
-    // Squares 16 px wide nearly in focus (CoC radius 1.2 px), beside a ramp blurred to a radius of 6 px: the
-    // checker's power lies mostly below ρ = 4ξ² = 1, its edges above. Sampled a quarter as densely and rebuilt,
+    // checkerBesideBlurredRamp: the checker's power lies mostly below ρ = 4ξ² = 1, its edges above. Sampled a quarter as densely and rebuilt,
     // the edges soften, a bias no ray count takes back; the check against a defocused proxy gives the pixels
     // along them their own samples, and the rest still share theirs.
     const focus::Lens lens = focus::test::smallFilmLens();
-    const float nearZ = float(focus::test::depthForCocRadius(lens, -6.0, 64));
-    const float checkerZ = float(focus::test::depthForCocRadius(lens, 1.2, 64));
-    const OIIO::ImageBuf deep = focus::test::makeDeep(64, 64, [&](int x, int y) {
-        std::vector<focus::test::DeepValues> list;
-        if (x < 32) {
-            const float v = ((x / 16) + (y / 16)) % 2 ? 0.9f : 0.1f;
-            list.push_back({v, v, v, 1.0f, checkerZ, checkerZ});
-        } else {
-            list.push_back({0.1f + 0.02f * (x - 32), 0.5f, 0.3f, 1.0f, nearZ, nearZ});
-        }
-        return list;
-    });
+    const OIIO::ImageBuf deep = checkerBesideBlurredRamp(lens);
     const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
     focus::RefocusOptions unchecked = adaptive(1000.0), own = adaptive(1000.0);
     unchecked.checkReconstruction = false;
@@ -206,17 +211,36 @@ TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
     EXPECT_LT(c.lens_rays, o.lens_rays);
 }
 
-TEST(Refocus, AdaptiveCoversTheDisplayWindowOfADeepImageWithASmallerDataWindow)
+TEST(Refocus, TheProxyCheckWorksOnAnyWindowOfTheImage)
 {
-    // The proxy the check rebuilds covers the display window too: black where the data window has no pixels.
+    // The proxy the check rebuilds covers the pixels refocused: the display window of a deep image whose data
+    // window is smaller (black where it has no pixels), or a region away from the image's origin.
     const focus::Scene scene = loadSample("edges.json");
+    const focus::Lens lens = sceneLens(scene, 1.4, 3.0);
     const OIIO::ImageBuf full = deepRender(scene, 96, 64);
     OIIO::ImageBuf deep = OIIO::ImageBufAlgo::crop(full, OIIO::ROI(20, 80, 10, 50));
     ASSERT_TRUE(deep.deep()) << deep.geterror();
-    const OIIO::ImageBuf out = refocused(deep, sceneLens(scene, 1.4, 3.0), adaptive(100.0));
+    const OIIO::ImageBuf out = refocused(deep, lens, adaptive(100.0));
     EXPECT_EQ(out.roi(), OIIO::ROI(0, 96, 0, 64, 0, 1, 0, 4));
     EXPECT_EQ(out.getchannel(5, 5, 0, 3), 0.0f);    // far from the data
     EXPECT_GT(out.getchannel(50, 30, 0, 3), 0.99f);  // inside it: opaque
+    const focus::Lens small = focus::test::smallFilmLens();
+    const OIIO::ImageBuf checker = checkerBesideBlurredRamp(small);
+    const OIIO::ROI window(8, 56, 12, 60);
+    auto region = [&](const focus::RefocusOptions& options) {
+        OIIO::ImageBuf out;
+        EXPECT_TRUE(focus::refocus(out, checker, small, options, window)) << out.geterror();
+        EXPECT_EQ(out.roi(), OIIO::ROI(8, 56, 12, 60, 0, 1, 0, 4));
+        return out;
+    };
+    focus::RefocusOptions unchecked = adaptive(1000.0);
+    unchecked.checkReconstruction = false;
+    const OIIO::ImageBuf reference = region(uniform(1024));
+    const double checkedRmse = rmse(region(adaptive(1000.0)), reference);
+    const double uncheckedRmse = rmse(region(unchecked), reference);
+    std::cout << "[ refocus ] the checker's window [8, 56) × [12, 60): RMSE checked " << checkedRmse << ", unchecked "
+              << uncheckedRmse << "\n";
+    EXPECT_LT(checkedRmse, 0.8 * uncheckedRmse);  // the proxy's edges where the window's are
 }
 
 TEST(Refocus, APixelsRaysMeasureTheVarianceOverItsAreaAndTheLens)
