@@ -89,7 +89,8 @@ OIIO::ImageBuf colourOf(const OIIO::ImageBuf& proxy, OIIO::ROI roi, int nthreads
             order.push_back(proxy.spec().channelindex(name));
     if (order.empty())
         return {};
-    const OIIO::ImageBuf colour = OIIO::ImageBufAlgo::channels(proxy, int(order.size()), order, {}, {}, false, nthreads);
+    const OIIO::ImageBuf colour =
+        OIIO::ImageBufAlgo::channels(proxy, int(order.size()), order, {}, {}, false, nthreads);
     roi.chbegin = 0, roi.chend = int(order.size());
     OIIO::ImageBuf covering(OIIO::ImageSpec(roi, OIIO::TypeFloat));
     OIIO::ImageBufAlgo::paste(covering, 0, 0, 0, 0, colour, roi, nthreads);  // (0, 0): no offset

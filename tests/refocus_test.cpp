@@ -189,9 +189,9 @@ TEST(Refocus, AdaptiveReachesTheUniformErrorWithFewerLensRays)
 
 TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
 {
-    // checkerBesideBlurredRamp: the checker's power lies mostly below ρ = 4ξ² = 1, its edges above. Sampled a quarter as densely and rebuilt,
-    // the edges soften, a bias no ray count takes back; the check against a defocused proxy gives the pixels
-    // along them their own samples, and the rest still share theirs.
+    // checkerBesideBlurredRamp: the checker's power lies mostly below ρ = 4ξ² = 1, its edges above. Sampled a
+    // quarter as densely and rebuilt, the edges soften, a bias no ray count takes back; the check against a
+    // defocused proxy gives the pixels along them their own samples, and the rest still share theirs.
     const focus::Lens lens = focus::test::smallFilmLens();
     const OIIO::ImageBuf deep = checkerBesideBlurredRamp(lens);
     const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
