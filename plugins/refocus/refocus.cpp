@@ -15,7 +15,7 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"adaptive", "0 = uniform stratified lens sampling at every pixel (default), 1 = Soler et al. 2009 §3.4"},
     {"spp", "adaptive=0: lens rays per pixel (default 64)"},
     {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) rays per pixel, shared by its image samples (default 1000)"},
-    {"neighbours", "adaptive=1: samples each pixel's Gaussian reconstruction weighs (default 8)"},
+    {"neighbours", "adaptive=1: samples each pixel's reconstruction weighs (default 8; twice as many where sparse)"},
     {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25; 1: every pixel its own)"},
     {"check", "adaptive=1: 1 = pixels a defocused proxy shows the reconstruction would miss get their own sample "
               "(default); 0 = ρ alone"},
