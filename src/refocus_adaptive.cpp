@@ -128,8 +128,9 @@ bool drawSamples(ImageSamples& image, const OIIO::ImageBuf& deepSrc, const Lens&
         return true;
     auto tolerance = [&](int x, int y) {
         const float* value = static_cast<const float*>(colour.pixeladdr(x, y));
-        const double largest = std::abs(*std::max_element(value, value + colour.nchannels(),
-                                                          [](float a, float b) { return std::abs(a) < std::abs(b); }));
+        double largest = 0.0;
+        for (int c = 0; c < colour.nchannels(); ++c)
+            largest = std::max(largest, std::abs(double(value[c])));
         const double noise = lensVariance(x, y) / std::max(1.0, lensSamples(x, y));
         return noise + std::pow(kProxyRelativeTolerance * largest, 2);
     };
@@ -166,7 +167,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
         return false;
     }
     const size_t nch = marcher.channels().size();
-    std::vector<Imath::V2d> positions(image.pixels.size());
+    const std::vector<Imath::V2d> positions = image.centres();
     std::vector<float> values(image.pixels.size() * nch);
     std::atomic<long long> rays{0};
     // Rows apart (a pixel's rays range over a thousandfold), taken one at a time.
@@ -177,7 +178,6 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
             const Imath::V2i& p = image.pixels[i];
             const PixelBudget budget{image.counts[i], int(lensSamples(p.x, p.y)), lensVariance(p.x, p.y)};
             rowRays += estimatePixel(marcher, p, budget, frequency, options, mean.data(), more.data());
-            positions[i] = Imath::V2d(p.x + 0.5, p.y + 0.5);
             for (size_t c = 0; c < nch; ++c)
                 values[i * nch + c] = float(mean[c]);
         }

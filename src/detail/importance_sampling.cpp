@@ -26,6 +26,15 @@ double bayerThreshold(int x, int y)
 
 long long ImageSamples::total() const { return std::accumulate(counts.begin(), counts.end(), 0LL); }
 
+std::vector<Imath::V2d> ImageSamples::centres() const
+{
+    std::vector<Imath::V2d> centres;
+    centres.reserve(pixels.size());
+    for (const Imath::V2i& p : pixels)
+        centres.emplace_back(p.x + 0.5, p.y + 0.5);
+    return centres;
+}
+
 ImageSamples drawImageSamples(const std::function<double(int, int)>& density, const OIIO::ROI& roi, int nthreads)
 {
     std::vector<std::vector<std::pair<int, int>>> rows(size_t(roi.height()));  // (x, count) of sampled pixels

@@ -18,6 +18,8 @@ struct ImageSamples {
     std::vector<int> counts;         ///< samples drawn in each (≥ 1)
     std::vector<size_t> rowStart;    ///< per row of the roi, its first entry; one more at the end
     long long total() const;         ///< Σ counts
+    /// Each pixel's centre (x + ½, y + ½): where its estimate stands for the reconstruction.
+    std::vector<Imath::V2d> centres() const;
 };
 
 /// The threshold in [0, 1) of pixel (x, y) in the 64 × 64 Bayer matrix (4096 levels).

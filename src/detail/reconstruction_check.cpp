@@ -16,11 +16,10 @@ std::vector<Imath::V2i> missedByReconstruction(const OIIO::ImageBuf& proxy, cons
     const int nch = proxy.nchannels();
     if (samples.pixels.empty())
         return {};
-    std::vector<Imath::V2d> positions(samples.pixels.size());
+    const std::vector<Imath::V2d> positions = samples.centres();
     std::vector<float> values(samples.pixels.size() * size_t(nch));
     for (size_t i = 0; i < samples.pixels.size(); ++i) {
         const Imath::V2i& p = samples.pixels[i];
-        positions[i] = Imath::V2d(p.x + 0.5, p.y + 0.5);
         const float* value = static_cast<const float*>(proxy.pixeladdr(p.x, p.y));
         std::copy(value, value + nch, values.begin() + std::ptrdiff_t(i * size_t(nch)));
     }
