@@ -13,11 +13,14 @@ namespace focus {
 
 namespace {
 
-/// dst ← the four maps of `local` (data-window coordinates), each pixel the largest ξ and σ² (at the pixel) of
-/// the grid pixels less than a spacing away: the corners of its grid cell.
-void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid, const FrequencyOptions& options,
+/// dst ← the four maps of `local` (data-window coordinates), each pixel the largest ξ and σ² (at the pixel,
+/// raised where its own spread exceeds the window's) of the grid pixels less than a spacing away: the corners of
+/// its grid cell.
+void splat(OIIO::ImageBuf& dst, const detail::FrequencyGrid& frequencyGrid, const FrequencyOptions& options,
            const OIIO::ROI& local)
 {
+    const std::vector<detail::GridPrediction>& grid = frequencyGrid.points;
+    const detail::LensSpread& spread = *frequencyGrid.spread;
     const int w = local.width(), h = local.height(), g = options.grid_px;
     std::vector<double> bandwidth(size_t(w) * h, 0.0), variance(size_t(w) * h, 0.0);
     for (const detail::GridPrediction& p : grid)
@@ -25,7 +28,7 @@ void splat(OIIO::ImageBuf& dst, const std::vector<detail::GridPrediction>& grid,
             for (int x = std::max(local.xbegin, p.x - g + 1); x < std::min(local.xend, p.x + g); ++x) {
                 const size_t i = size_t(y - local.ybegin) * w + (x - local.xbegin);
                 bandwidth[i] = std::max(bandwidth[i], p.bandwidth);
-                variance[i] = std::max(variance[i], p.varianceAt(x, y, g));
+                variance[i] = std::max(variance[i], p.varianceAt(x, y, g) * spread.raise(x, y, p.spreadMean));
             }
     const OIIO::ImageSpec& spec = dst.spec();
     for (int y = 0; y < h; ++y)
@@ -62,7 +65,7 @@ bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
         return false;
     }
     OIIO::ImageBuf maps(detail::mapSpec(src.spec(), roi, {"bandwidth", "density", "lensvariance", "lenssamples"}));
-    splat(maps, grid.points, options, local);
+    splat(maps, grid, options, local);
     dst = std::move(maps);
     if (options.stats)
         *options.stats = {int(grid.points.size()), grid.silhouettes, grid.occluders, timer()};

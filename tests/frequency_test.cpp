@@ -11,6 +11,7 @@
 #include "detail/freq_occluders.h"
 #include "detail/freq_samples.h"
 #include "detail/freq_spectrum.h"
+#include "detail/freq_spread.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -444,6 +445,48 @@ TEST(FrequencyMaps, DeterministicAndTheSameForDeepInputAndRegions)
     EXPECT_GT(mapAt(one, "lensvariance", 33, 25), 0.01);
 }
 
+/// 64² surfaces on one layer (CoC `coc_px`): grey, with a checker of 2-px squares and contrast 1 over the
+/// 8×8 pixels from (36, 28).
+detail::VisibleSurfaces patchOfChecker(double coc_px)
+{
+    constexpr int n = 64;
+    detail::VisibleSurfaces s{{n, n, 3, std::vector<float>(size_t(n) * n * 3, 0.5f)},
+                              std::vector<double>(size_t(n) * n, 1.0), std::vector<double>(size_t(n) * n, coc_px)};
+    for (int y = 28; y < 36; ++y)
+        for (int x = 36; x < 44; ++x)
+            for (int c = 0; c < 3; ++c)
+                s.colour.values[s.index(x, y) * 3 + size_t(c)] = ((x / 2 + y / 2) % 2) ? 1.0f : 0.0f;
+    return s;
+}
+
+TEST(FrequencyMaps, APixelBusierThanItsWindowIsRaisedByItsOwnSpread)
+{
+    const detail::SpectrumWindow window(16);
+    const detail::VisibleSurfaces s = patchOfChecker(6.0);
+    const detail::LensSpread spread(s, OIIO::ROI(0, 64, 0, 64), 1);
+    // The disc over the checker's middle sees it at both values (variance near ¼), the grey field none.
+    EXPECT_GT(spread.at(40, 32), 0.1);
+    EXPECT_EQ(spread.at(10, 10), 0.0);
+    // The window centred left of the patch holds it at its edge: the patch's pixels are raised (at most 1.5×),
+    // the grey ones are not, and nothing is lowered.
+    const double mean = spread.windowMean(s, window, 32, 32, 6.0);
+    EXPECT_GT(mean, 0.0);
+    EXPECT_LT(mean, spread.at(40, 32));
+    EXPECT_DOUBLE_EQ(spread.raise(40, 32, mean), detail::LensSpread::kMostRaise);
+    EXPECT_DOUBLE_EQ(spread.raise(26, 32, mean), 1.0);
+    EXPECT_DOUBLE_EQ(spread.raise(40, 32, 0.0), 1.0);
+    // In focus (CoC 0) the disc is the pixel's centre: no spread, whatever the texture.
+    const detail::VisibleSurfaces sharp = patchOfChecker(0.0);
+    EXPECT_EQ(detail::LensSpread(sharp, OIIO::ROI(0, 64, 0, 64), 1).at(40, 32), 0.0);
+    // Points on another layer are not the pixel's surface: a pixel whose disc holds the patch on another layer
+    // sees none of it.
+    detail::VisibleSurfaces layered = patchOfChecker(6.0);
+    for (int y = 28; y < 36; ++y)
+        for (int x = 36; x < 44; ++x)
+            layered.coc_px[layered.index(x, y)] = 30.0;
+    EXPECT_EQ(detail::LensSpread(layered, OIIO::ROI(0, 64, 0, 64), 1).at(34, 32), 0.0);
+}
+
 TEST(FrequencyMaps, AnOccludersStepCountsInEachPixelsOwnCone)
 {
     // A plain square at 0.2 m (CoC 10 px) over a plain plane in focus at 3 m: only pixels whose cone of lens rays
@@ -612,42 +655,69 @@ void writeSheet(const std::string& path, const OIIO::ImageBuf& measuredXi, const
     ASSERT_TRUE(sheet.write(path)) << sheet.geterror();
 }
 
+/// What §4.1 compares, for one scene at size_px²: the estimator's input (the 4×4 supersampled pinhole render), its
+/// maps, and a 256-spp thin-lens render with its lens variance (and, for the bandwidth, a second one).
+struct ValidationRenders {
+    focus::Lens lens;
+    OIIO::ImageBuf pinhole, render, renderAgain, maps;
+};
+
+ValidationRenders validationRenders(const ValidationScene& v, int size_px, bool again)
+{
+    const focus::Scene scene = loadSample(v.file);
+    ValidationRenders r{sceneLens(scene, v.fNumber, v.focus), {}, {}, {}, {}};
+    focus::PinholeOptions pin;
+    pin.width = pin.height = size_px;
+    pin.supersample = 4;
+    focus::ThinLensOptions thin;
+    thin.width = thin.height = size_px;
+    thin.samplesPerPixel = 256;
+    EXPECT_TRUE(focus::renderPinhole(r.pinhole, scene, pin)) << r.pinhole.geterror();
+    thin.seed = 2;
+    if (again) {
+        EXPECT_TRUE(focus::renderThinLens(r.renderAgain, scene, r.lens, thin)) << r.renderAgain.geterror();
+    }
+    thin.seed = 1;
+    thin.lensVariance = true;
+    EXPECT_TRUE(focus::renderThinLens(r.render, scene, r.lens, thin)) << r.render.geterror();
+    EXPECT_TRUE(focus::frequencyMaps(r.maps, r.pinhole, r.lens, {})) << r.maps.geterror();
+    return r;
+}
+
+/// The measured lens variance over `interior`.
+OIIO::ImageBuf measuredLensVariance(const ValidationRenders& r, const OIIO::ROI& interior)
+{
+    return OIIO::ImageBufAlgo::crop(OIIO::ImageBufAlgo::channels(r.render, 1, {4}), interior);
+}
+
+/// The agreement of the predicted lens variance with the measured one, counting ratios where eq. 6 asks for more
+/// than one sample: variances below k^−1.5 ask for one, and ratios there say nothing about sampling.
+Agreement lensVarianceAgreement(const ValidationRenders& r, const OIIO::ImageBuf& measured)
+{
+    return compare(r.maps, 2, measured, 0, std::pow(focus::FrequencyOptions{}.quality, -1.5));
+}
+
+// potmesil focused on the cube, edges on the background behind the bars, bokeh on the lights at 2 m.
+const ValidationScene kValidationScenes[] = {
+    {"potmesil.json", 2.8, 550}, {"edges.json", 1.4, 3.0}, {"bokeh.json", 1.4, 2.0}};
+
 TEST(FrequencyValidation, PredictionsBoundTheThinLensMeasurements)
 {
     // §4.1 on the sample scenes at 128² (interior 65², where the 64² window fits): the estimator on the 4×4
     // supersampled pinhole render, against two 256-spp thin-lens renders (their cross-spectrum for the
     // bandwidth, the first one's lens variance).
-    constexpr int kSize_px = 128, kSpp = 256;
-    // potmesil focused on the cube, edges on the background behind the bars, bokeh on the lights at 2 m.
-    const ValidationScene scenes[] = {{"potmesil.json", 2.8, 550}, {"edges.json", 1.4, 3.0}, {"bokeh.json", 1.4, 2.0}};
     const std::string dir = focus::test::scratchDir();
-    for (const ValidationScene& v : scenes) {
-        const focus::Scene scene = loadSample(v.file);
-        const focus::Lens lens = sceneLens(scene, v.fNumber, v.focus);
-        focus::PinholeOptions pin;
-        pin.width = pin.height = kSize_px;
-        pin.supersample = 4;
-        focus::ThinLensOptions thin;
-        thin.width = thin.height = kSize_px;
-        thin.samplesPerPixel = kSpp;
-        OIIO::ImageBuf pinhole, render, renderAgain, measuredXi, windowedXi, maps;
-        ASSERT_TRUE(focus::renderPinhole(pinhole, scene, pin)) << pinhole.geterror();
-        thin.seed = 2;
-        ASSERT_TRUE(focus::renderThinLens(renderAgain, scene, lens, thin)) << renderAgain.geterror();
-        thin.seed = 1;
-        thin.lensVariance = true;
-        ASSERT_TRUE(focus::renderThinLens(render, scene, lens, thin)) << render.geterror();
-        ASSERT_TRUE(focus::measureBandwidth(measuredXi, render, renderAgain)) << measuredXi.geterror();
-        ASSERT_TRUE(focus::frequencyMaps(maps, pinhole, lens, {})) << maps.geterror();
-        ASSERT_TRUE(focus::predictWindowedBandwidth(windowedXi, pinhole, lens, {}, 64, measuredXi.roi()));
-        const OIIO::ImageBuf measuredVariance =
-            OIIO::ImageBufAlgo::crop(OIIO::ImageBufAlgo::channels(render, 1, {4}), measuredXi.roi());
+    for (const ValidationScene& v : kValidationScenes) {
+        const ValidationRenders r = validationRenders(v, 128, true);
+        OIIO::ImageBuf measuredXi, windowedXi;
+        ASSERT_TRUE(focus::measureBandwidth(measuredXi, r.render, r.renderAgain)) << measuredXi.geterror();
+        ASSERT_TRUE(focus::predictWindowedBandwidth(windowedXi, r.pinhole, r.lens, {}, 64, measuredXi.roi()));
+        const OIIO::ImageBuf measuredVariance = measuredLensVariance(r, measuredXi.roi());
+        const OIIO::ImageBuf& maps = r.maps;
 
-        // Variances below k^−1.5 ask eq. 6 for one lens sample: ratios there say nothing about sampling.
-        const double oneSample = std::pow(focus::FrequencyOptions{}.quality, -1.5);
         const Agreement windowed = compare(windowedXi, 0, measuredXi, 0, 0.0);
         const Agreement local = compare(maps, 0, measuredXi, 0, 0.0);
-        const Agreement variance = compare(maps, 2, measuredVariance, 0, oneSample);
+        const Agreement variance = lensVarianceAgreement(r, measuredVariance);
         const Agreement samples = compare(maps, 3, lensSamplesFor(measuredVariance), 0, 0.0);
         std::cout << "[ validation ] " << v.file << " f/" << v.fNumber << " at " << v.focus << ": bandwidth, windowed "
                   << 100 * windowed.bounded << "% bounded, median ratio " << windowed.medianRatio << " (per pixel "
@@ -671,10 +741,26 @@ TEST(FrequencyValidation, PredictionsBoundTheThinLensMeasurements)
         EXPECT_GE(samples.bounded, 0.95) << v.file;
         EXPECT_GE(variance.bounded, 0.95) << v.file;
         // What is achieved where the target is missed (see the README): the lens variance is over-predicted
-        // 5–8× at the median on potmesil and edges, most near focus (CoC < 1 px), by the conservative choices;
+        // 6–9× at the median on potmesil and edges, most near focus (CoC < 1 px), by the conservative choices;
         // eq. 6's n, ∝ σ^(4/3), 3–6× (edges asked 23× the rays it needed before the per-pixel steps).
         EXPECT_LE(variance.medianRatio, 10.0) << v.file;
         EXPECT_LE(samples.medianRatio, 8.0) << v.file;
+    }
+}
+
+TEST(FrequencyValidation, TheLensVarianceBoundHoldsAtAnotherSize)
+{
+    // At 160² the pixels fall elsewhere on the scenes' textures: the spectra alone bounded potmesil's lens
+    // variance at 89.7% and bokeh's at 94.7% there (95.8% and 95.1% at 128²), the pixels busier than their
+    // window's mean left under it, until each was raised by its own spread (LensSpread).
+    constexpr int kSize_px = 160;
+    const OIIO::ROI interior(32, kSize_px - 31, 32, kSize_px - 31);
+    for (const ValidationScene& v : kValidationScenes) {
+        const ValidationRenders r = validationRenders(v, kSize_px, false);
+        const Agreement variance = lensVarianceAgreement(r, measuredLensVariance(r, interior));
+        std::cout << "[ validation ] " << v.file << " at " << kSize_px << "²: lens variance " << 100 * variance.bounded
+                  << "% bounded, median ratio " << variance.medianRatio << "\n";
+        EXPECT_GE(variance.bounded, 0.95) << v.file;
     }
 }
 

@@ -96,6 +96,7 @@ struct RayAnalysis {
     const SpectrumWindow& window;
     const FrequencyOptions& options;
     int ringWindow_px;
+    const std::optional<LensSpread>& spread;
 
     /// An occluder as any surface behind it around (x, y) meets it: its layer's coverage of the footprint's cones,
     /// the step variance that coverage gives the whole footprint, its visibility's spectrum.
@@ -141,7 +142,9 @@ struct RayAnalysis {
         const std::vector<FrequencySample> past = revealedSpectrum(x, y, coc, views);
         const double own = imageBandwidth(samples, 0.98), beyond = past.empty() ? 0.0 : imageBandwidth(past, 0.98);
         const std::vector<FrequencySample>& widest = beyond > own ? past : samples;
-        GridPrediction p{x, y, std::min(std::max(own, beyond), maxBandwidth(options)), variance, {}, {}};
+        GridPrediction p{x, y, std::min(std::max(own, beyond), maxBandwidth(options)), variance, 0.0, {}, {}};
+        if (spread)
+            p.spreadMean = spread->windowMean(surfaces, window, x, y, coc);
         if (!parts.empty())
             p.cellVariance =
                 cellVariances(x, y, footprint, std::max(surface.variance, behind), surface.variance, parts);
@@ -238,9 +241,19 @@ bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOpt
         for (int x = g / 2; x < grid.surfaces.colour.width; x += g)
             if (x >= local.xbegin - reach_px && x < local.xend + reach_px && y >= local.ybegin - reach_px
                 && y < local.yend + reach_px)
-                grid.points.push_back({x, y, 0.0, 0.0, {}, {}});
+                grid.points.push_back({x, y, 0.0, 0.0, 0.0, {}, {}});
+    grid.spread.reset();
+    if (ringWindow_px == 0) {
+        const int margin = reach_px + options.window_px / 2;
+        grid.spread.emplace(grid.surfaces,
+                            OIIO::roi_intersection(OIIO::ROI(local.xbegin - margin, local.xend + margin,
+                                                             local.ybegin - margin, local.yend + margin),
+                                                   OIIO::ROI(0, grid.surfaces.colour.width, 0,
+                                                             grid.surfaces.colour.height)),
+                            nthreads);
+    }
     std::atomic<long long> occluders{0};
-    const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px};
+    const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px, grid.spread};
     OIIO::parallel_for(int64_t(0), int64_t(grid.points.size()), [&](int64_t i) {
         grid.points[size_t(i)] = analyse(grid.points[size_t(i)].x, grid.points[size_t(i)].y, occluders);
     }, parallelItems(nthreads));

@@ -60,9 +60,4 @@ bool readVisibleSurfaces(const OIIO::ImageBuf& src, const Lens& lens, const Samp
     return true;
 }
 
-bool sameLayer(double cocA_px, double cocB_px)
-{
-    return std::abs(cocA_px - cocB_px) <= std::max(1.0, 0.125 * std::min(std::abs(cocA_px), std::abs(cocB_px)));
-}
-
 }  // namespace focus::detail

@@ -1,6 +1,8 @@
 // What the frequency estimator reads of its input, flat or deep alike (through toDeepSamples): per pixel the
 // colour the pinhole image shows and the signed circle of confusion of its visible surface.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,10 @@ bool readVisibleSurfaces(const OIIO::ImageBuf& src, const Lens& lens, const Samp
 
 /// Whether two surfaces move together across the aperture: their CoCs differ by at most a pixel, or an eighth
 /// of the smaller one (the depth-slab rule of the layered defocus), so the lens sees no parallax between them.
-bool sameLayer(double cocA_px, double cocB_px);
+/// Inline: the estimator asks it for every pixel of every window and disc.
+inline bool sameLayer(double cocA_px, double cocB_px)
+{
+    return std::abs(cocA_px - cocB_px) <= std::max(1.0, 0.125 * std::min(std::abs(cocA_px), std::abs(cocB_px)));
+}
 
 }  // namespace focus::detail
