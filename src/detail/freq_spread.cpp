@@ -12,23 +12,18 @@ namespace focus::detail {
 
 namespace {
 
-/// Points on the unit disc, stratified (a correlated multi-jittered pattern): the same for every pixel, drawn
-/// once — drawing them per pixel cost more than the rest of the spread together.
-struct DiscPattern {
-    std::vector<Imath::V2d> points;
-    explicit DiscPattern(int n)
-    {
-        for (int k = 0; k < n; ++k)
-            points.push_back(concentricDisc(correlatedMultiJitter(k, n, 0x5b7ead)));
-    }
-};
-
-/// The pattern for a CoC disc of radius `radius_px`: 16 points where the disc is a pixel's, 32 on wider ones
-/// (64 moved no sample scene's bound or median by more than noise, at twice the cost).
-const std::vector<Imath::V2d>& discPoints(double radius_px)
+/// 16 points on the unit disc, stratified (a correlated multi-jittered pattern), the same for every pixel and
+/// drawn once: drawing them per pixel cost more than the rest of the spread together, and 32 or 64 on the wider
+/// discs moved no sample scene's bound or median by more than noise, at up to 4× the cost.
+const std::vector<Imath::V2d>& discPoints()
 {
-    static const DiscPattern small(16), large(32);
-    return (radius_px < 2.0 ? small : large).points;
+    static const std::vector<Imath::V2d> points = [] {
+        std::vector<Imath::V2d> p;
+        for (int k = 0; k < 16; ++k)
+            p.push_back(concentricDisc(correlatedMultiJitter(k, 16, 0x5b7ead)));
+        return p;
+    }();
+    return points;
 }
 
 /// out ← the colour at (x, y) reconstructed bilinearly from the pixels of the layer of CoC `coc_px` (weights
@@ -74,7 +69,7 @@ float discSpread(const VisibleSurfaces& s, int x, int y, SpreadScratch& scratch)
     std::vector<double>&sum = scratch.sum, &squares = scratch.squares, &colour = scratch.colour;
     std::fill(sum.begin(), sum.end(), 0.0), std::fill(squares.begin(), squares.end(), 0.0);
     int points = 0;
-    for (const Imath::V2d& u : discPoints(radius)) {
+    for (const Imath::V2d& u : discPoints()) {
         const double px = x + 0.5 + radius * u.x, py = y + 0.5 + radius * u.y;
         const int ix = std::clamp(int(std::floor(px)), 0, s.colour.width - 1);
         const int iy = std::clamp(int(std::floor(py)), 0, s.colour.height - 1);
