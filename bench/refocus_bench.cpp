@@ -1,7 +1,8 @@
 // Adaptive against uniform refocus of deep images (Soler et al. 2009 §4.2, Figs. 8–9: 14.7–61× fewer primary
 // rays at equal quality). Per scene: a high-spp uniform refocus is the reference; the adaptive result's RMSE
 // against it is matched by doubling the uniform spp until it is reached (the spp interpolated in log–log between
-// the last two), and the ratios of lens rays and of wall time at that spp, measured in the same run, are printed.
+// the last two), and the ratios of lens rays and of wall time at that spp, measured in the same run, are printed:
+// the defaults at k = 100 and 1000, and at k = 1000 with ρ scaled by a tenth (RefocusOptions::densityScale).
 // Scenes: samples/potmesil.json, edges.json, bokeh.json rendered deep (every surface), and the Weta deep passes
 // Balls + Trunks of ../shared/data/openexr-images/deep/ when present (a crop, merged).
 #include <benchmark/benchmark.h>
@@ -32,7 +33,8 @@ struct Case {
 
 struct Result {
     std::string name;
-    double quality = 0.0, adaptiveRmse = 0.0, matchedSpp = 0.0, rayRatio = 0.0, timeRatio = 0.0, bound = 0.0;
+    double quality = 0.0, densityScale = 1.0, adaptiveRmse = 0.0, matchedSpp = 0.0, rayRatio = 0.0, timeRatio = 0.0,
+           bound = 0.0;
     long long adaptiveRays = 0, imageSamples = 0;
     std::string note;
 };
@@ -119,10 +121,11 @@ double errorAgainst(const OIIO::ImageBuf& a, const Reference& reference, const O
 }
 
 bool run(const Case& c, bool adaptive, double parameter, OIIO::ImageBuf& out, focus::RefocusStats& stats,
-         uint32_t seed = 0)
+         uint32_t seed = 0, double densityScale = 1.0)
 {
     focus::RefocusOptions options;
     options.seed = seed;
+    options.densityScale = densityScale;
     options.adaptive = adaptive;
     options.spp = int(parameter);
     options.frequency.quality = parameter;
@@ -210,7 +213,11 @@ void match(const std::vector<Rung>& ladder, long long pixels, const focus::Refoc
     r.note = "(uniform spp " + std::to_string(kLargestSpp) + " did not reach it)";
 }
 
-constexpr double kQualities[] = {100.0, 1000.0};
+/// The adaptive runs: k of eq. 6 and the density scale, the defaults at two k and ρ scaled by a tenth at k=1000.
+struct Variant {
+    double quality, densityScale;
+};
+constexpr Variant kVariants[] = {{100.0, 1.0}, {1000.0, 1.0}, {1000.0, 0.1}};
 
 void BM_AdaptiveAgainstUniform(benchmark::State& state, bool weta, const char* file, double fNumber, double focus)
 {
@@ -237,11 +244,12 @@ void BM_AdaptiveAgainstUniform(benchmark::State& state, bool weta, const char* f
                     c.name.c_str(), 2 * kReferenceSpp, std::sqrt(reference.noiseMeanSquare));
         std::vector<Result> adaptive;
         std::vector<focus::RefocusStats> adaptiveStats;
-        for (double quality : kQualities) {
+        for (const Variant& v : kVariants) {
             Result r;
             r.name = c.name;
-            r.quality = quality;
-            if (!run(c, true, quality, image, stats)) {
+            r.quality = v.quality;
+            r.densityScale = v.densityScale;
+            if (!run(c, true, v.quality, image, stats, 0, v.densityScale)) {
                 state.SkipWithError(image.geterror().c_str());
                 return;
             }
@@ -267,8 +275,9 @@ void BM_AdaptiveAgainstUniform(benchmark::State& state, bool weta, const char* f
             match(ladder, pixels, adaptiveStats[i], r);
             if (r.matchedSpp > 0.0)
                 r.bound = perPixelBound(variance, r.matchedSpp);
-            state.counters["lens_ray_ratio_k" + std::to_string(int(r.quality))] = r.rayRatio;
-            state.counters["time_ratio_k" + std::to_string(int(r.quality))] = r.timeRatio;
+            const std::string name = "k" + std::to_string(int(r.quality)) + (r.densityScale < 1.0 ? "_ds" : "");
+            state.counters["lens_ray_ratio_" + name] = r.rayRatio;
+            state.counters["time_ratio_" + name] = r.timeRatio;
             results().push_back(r);
         }
     }
@@ -295,9 +304,10 @@ int main(int argc, char** argv)
     std::printf("\nAdaptive against uniform refocus at equal RMSE (reference: uniform spp=%d, its noise "
                 "taken out; ratios from this run):\n", 2 * kReferenceSpp);
     for (const Result& r : results())
-        std::printf("  %-18s k=%-5g adaptive RMSE %.5f, %lld image samples, %lld lens rays; matching uniform spp "
-                    "%.1f: lens rays %.2f x (per-pixel bound %.1f x), time %.2f x %s\n",
-                    r.name.c_str(), r.quality, r.adaptiveRmse, r.imageSamples, r.adaptiveRays, r.matchedSpp,
+        std::printf("  %-18s k=%-5g densityscale %-4g adaptive RMSE %.5f, %lld image samples, %lld lens rays; "
+                    "matching uniform spp %.1f: lens rays %.2f x (per-pixel bound %.1f x), time %.2f x %s\n",
+                    r.name.c_str(), r.quality, r.densityScale, r.adaptiveRmse, r.imageSamples, r.adaptiveRays,
+                    r.matchedSpp,
                     r.rayRatio, r.bound, r.timeRatio, r.note.c_str());
     benchmark::Shutdown();
     return 0;

@@ -3,6 +3,7 @@
 #include "focus/refocus.h"
 
 #include <OpenImageIO/parallel.h>
+#include <OpenImageIO/strutil.h>
 #include <OpenImageIO/timer.h>
 
 #include <cmath>
@@ -62,6 +63,8 @@ std::string validate(const Lens& lens, const RefocusOptions& options)
         return "pilot rays must be at least 1 (got " + std::to_string(options.pilotRays) + ")";
     if (!(options.minDensity > 0.0))
         return "the least image-sample density must be positive";
+    if (!(options.densityScale >= 0.0 && options.densityScale <= 1.0))
+        return OIIO::Strutil::fmt::format("the density scale must lie in 0–1 (got {})", options.densityScale);
     return {};
 }
 

@@ -97,7 +97,16 @@ OIIO::ImageBuf colourOf(const OIIO::ImageBuf& proxy, OIIO::ROI roi, int nthreads
     return covering;
 }
 
-/// §3.4.1's image samples: max(ρ, options.minDensity) per pixel, hierarchically stratified. With
+/// Every sampled pixel draws at least ⌊ρ⌋ samples, its film strata: where the maps' ρ exceeds 1 the texture
+/// varies within the pixel, and one ray would point-sample its area (a densityScale below 1 alone would leave it
+/// one: `edges`' in-focus checker, 2 px squares, went 0.75 off at single pixels).
+void withAreaStrata(ImageSamples& image, const MapReader& density)
+{
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        image.counts[i] = std::max(image.counts[i], int(density(image.pixels[i].x, image.pixels[i].y)));
+}
+
+/// §3.4.1's image samples: max(densityScale·ρ, options.minDensity) per pixel, hierarchically stratified. With
 /// options.checkReconstruction, a pixel the reconstruction from them would miss, on a defocused proxy of the result
 /// (defocus() with its defaults: a disc), by a mean square beyond the noise its own estimate is
 /// predicted to carry (eq. 6: σ²/n, plus (10⁻³ of its value)²), draws a sample of its own (kReconstructionChecks
@@ -110,9 +119,13 @@ bool drawSamples(ImageSamples& image, const OIIO::ImageBuf& deepSrc, const Lens&
     std::vector<char> ownSample(size_t(roi.npixels()), 0);  // where the proxy asked for one
     auto at = [&](int x, int y) { return size_t(y - roi.ybegin) * size_t(roi.width()) + size_t(x - roi.xbegin); };
     auto densityAt = [&](int x, int y) {
-        return std::max({density(x, y), options.minDensity, ownSample[at(x, y)] ? 1.0 : 0.0});
+        return std::max({options.densityScale * density(x, y), options.minDensity, ownSample[at(x, y)] ? 1.0 : 0.0});
     };
-    image = drawImageSamples(densityAt, roi, nthreads);
+    auto draw = [&] {
+        image = drawImageSamples(densityAt, roi, nthreads);
+        withAreaStrata(image, density);
+    };
+    draw();
     if (!options.checkReconstruction || image.pixels.size() == size_t(roi.npixels()))
         return true;  // every pixel holds a sample of its own: nothing is rebuilt from others
     DefocusOptions disc;  // the defaults: a disc, the fft method
@@ -141,7 +154,7 @@ bool drawSamples(ImageSamples& image, const OIIO::ImageBuf& deepSrc, const Lens&
             break;
         for (const Imath::V2i& p : missed)
             ownSample[at(p.x, p.y)] = 1;
-        image = drawImageSamples(densityAt, roi, nthreads);
+        draw();
     }
     return true;
 }

@@ -87,6 +87,14 @@ float largestDifference(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
 }
 
 /// 64 × 64: squares 16 px wide nearly in focus (CoC radius 1.2 px) left, a ramp blurred to a radius of 6 px right.
+/// edges rendered deep at 96×64, its lens at f/1.4 focused on the checker at 3 m, and a uniform spp=1024 refocus.
+struct EdgesCase {
+    focus::Scene scene = loadSample("edges.json");
+    focus::Lens lens = sceneLens(scene, 1.4, 3.0);
+    OIIO::ImageBuf deep = deepRender(scene, 96, 64);
+    OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
+};
+
 OIIO::ImageBuf checkerBesideBlurredRamp(const focus::Lens& lens)
 {
     const float nearZ = float(focus::test::depthForCocRadius(lens, -6.0, 64));
@@ -211,6 +219,28 @@ TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
     EXPECT_LT(c.lens_rays, o.lens_rays);
 }
 
+TEST(Refocus, AScaledDownDensitySharesMoreAndKeepsEachSampledPixelsStrata)
+{
+    // edges at f/1.4, focused on its checker: the maps' ρ is 2–4 over the sharp squares, where a pixel's value
+    // varies with where in it a ray starts though its lens variance is nil (n = 1). At a tenth of ρ the pixels
+    // the check gives a sample still draw ⌊ρ⌋ of them, their area's strata; with one ray each they came out
+    // 3.1× the default's RMSE (single pixels 0.75 off), with the strata 1.04×.
+    const EdgesCase edges;
+    const focus::Lens& lens = edges.lens;
+    const OIIO::ImageBuf &deep = edges.deep, &reference = edges.reference;
+    focus::RefocusOptions scaled = adaptive(1000.0);
+    scaled.densityScale = 0.1;
+    focus::RefocusStats d, s;
+    const double defaultRmse = rmse(refocused(deep, lens, adaptive(1000.0), &d), reference);
+    const double scaledRmse = rmse(refocused(deep, lens, scaled, &s), reference);
+    std::cout << "[ refocus ] edges 96×64, k=1000: RMSE against uniform spp=1024 at ρ " << defaultRmse << " ("
+              << d.image_samples << " image samples, " << d.lens_rays << " rays), at ρ/10 " << scaledRmse << " ("
+              << s.image_samples << ", " << s.lens_rays << ")\n";
+    EXPECT_LT(s.image_samples, d.image_samples);
+    EXPECT_LT(s.lens_rays, d.lens_rays);
+    EXPECT_LT(scaledRmse, 1.5 * defaultRmse);
+}
+
 TEST(Refocus, TheProxyCheckWorksOnAnyWindowOfTheImage)
 {
     // The proxy the check rebuilds covers the pixels refocused: the display window of a deep image whose data
@@ -274,10 +304,9 @@ TEST(Refocus, RefiningByTheMeasuredVarianceSavesMoreRaysThanItCostsInError)
     // The estimator's σ² bounds the variance from above (several times over at the median): the rays the
     // pilot measures let most pixels stop short of the predicted n. Error falls as n^−¾ or slower, so 2× fewer
     // rays spent evenly would cost at least 1.68× the error.
-    const focus::Scene scene = loadSample("edges.json");
-    const OIIO::ImageBuf deep = deepRender(scene, 96, 64);
-    const focus::Lens lens = sceneLens(scene, 1.4, 3.0);
-    const OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
+    const EdgesCase edges;
+    const focus::Lens& lens = edges.lens;
+    const OIIO::ImageBuf &deep = edges.deep, &reference = edges.reference;
     focus::RefocusOptions predicted = adaptive(300.0);
     predicted.refine = false;
     focus::RefocusStats p, r;
@@ -344,6 +373,10 @@ TEST(Refocus, BadOptionsAreRefused)
     options.pilotRays = 0;
     EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), options));
     EXPECT_NE(out.geterror().find("pilot"), std::string::npos);
+    options = adaptive(1000.0);
+    options.densityScale = 1.5;
+    EXPECT_FALSE(focus::refocus(out, deep, focus::test::smallFilmLens(), options));
+    EXPECT_NE(out.geterror().find("density scale"), std::string::npos);
 }
 
 }  // namespace

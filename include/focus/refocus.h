@@ -38,6 +38,13 @@ struct RefocusOptions {
     /// 1 keeps every pixel an unbiased estimate of its own. Sparser than a quarter, the shared samples' noise and
     /// the fits' bias cost more than the rays saved (refocus_bench: potmesil k=1000 2.4× at 0.1, 3.5× at 0.25).
     double minDensity = 0.25;
+    /// Adaptive: ρ is scaled by this (0–1) before minDensity floors it, so that more pixels are rebuilt from their
+    /// neighbours' samples and the reconstruction check alone says where that would show; each pixel that draws
+    /// samples still draws at least ⌊ρ⌋ (the strata its area's texture asks for). The maps' ρ is conservative
+    /// (its ξ ~3.6× the measured one at the median on potmesil): refocus_bench at 0.1, k=1000: Weta 10.1× fewer
+    /// rays than uniform (6.8× at 1), potmesil 4.5× (3.5×), but edges 1.5× (2.1×), whose sharp checker seen
+    /// through a blurred glass pane the check is blind to.
+    double densityScale = 1.0;
     /// Adaptive, minDensity < 1: a pixel whose reconstruction from the drawn samples would miss a defocused proxy
     /// of the result by more than its estimate's predicted noise draws a sample of its own (reconstruction_check.h).
     bool checkReconstruction = true;
@@ -65,13 +72,14 @@ struct RefocusOptions {
 ///
 /// Uniform: each output pixel is the mean of `spp` rays from correlated multi-jittered film points in the pixel
 /// and lens points on the disc. Adaptive: the frequency maps of deepSrc (frequencyMaps) give ρ, σ² and n per
-/// pixel; pixels draw max(ρ, minDensity) image samples by a hierarchical (Bayer-ordered) threshold; a pixel's m
-/// samples are its value's estimate, m·⌈n/m⌉ rays over its area and the lens (the box its reference value
-/// integrates), of which at most pilotRays are traced first and, with `refine`, the variance they measure
-/// (no less than σ²/16) sets n by eq. 6 once more; with checkReconstruction, pixels whose reconstruction would
-/// miss a defocus() of deepSrc by more than σ²/n draw their own sample first. Each pixel is then rebuilt from its
-/// `neighbours` nearest estimates: their Gaussian-weighted mean where they are dense (σ 0.2–0.7 of their spacing:
-/// a pixel with its own keeps it), a Gaussian-weighted quadratic fit over twice as many where sparse.
+/// pixel; pixels draw max(densityScale·ρ, minDensity) image samples by a hierarchical (Bayer-ordered) threshold,
+/// those drawing any at least ⌊ρ⌋; a pixel's m samples are its value's estimate, m·⌈n/m⌉ rays over its area and
+/// the lens (the box its reference value integrates), of which at most pilotRays are traced first and, with
+/// `refine`, the variance they measure (no less than σ²/16) sets n by eq. 6 once more; with checkReconstruction,
+/// pixels whose reconstruction would miss a defocus() of deepSrc by more than σ²/n draw their own sample first.
+/// Each pixel is then rebuilt from its `neighbours` nearest estimates: their Gaussian-weighted mean where they are
+/// dense (σ 0.2–0.7 of their spacing: a pixel with its own keeps it), a Gaussian-weighted quadratic fit over twice
+/// as many where sparse.
 ///
 /// Output: the colour and alpha channels of deepSrc (all but Z and ZBack), premultiplied, float, covering `roi`
 /// (default: deepSrc's display window), its display window and metadata deepSrc's.

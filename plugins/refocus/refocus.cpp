@@ -17,6 +17,8 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) rays per pixel, shared by its image samples (default 1000)"},
     {"neighbours", "adaptive=1: samples each pixel's reconstruction weighs (default 8; twice as many where sparse)"},
     {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25; 1: every pixel its own)"},
+    {"densityscale", "adaptive=1: ρ scaled by this, 0–1, before mindensity (default 1; lower shares more rays, "
+                     "the check and each sampled pixel's ⌊ρ⌋ strata keeping edges and texture)"},
     {"check", "adaptive=1: 1 = pixels a defocused proxy shows the reconstruction would miss get their own sample "
               "(default); 0 = ρ alone"},
     {"pilot", "adaptive=1: most rays a pixel traces before their measured variance re-decides n (default 16)"},
@@ -39,6 +41,7 @@ bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std:
                     && m.getNumber("quality", options.frequency.quality, &why)
                     && m.getInt("neighbours", options.neighbours, &why)
                     && m.getNumber("mindensity", options.minDensity, &why)
+                    && m.getNumber("densityscale", options.densityScale, &why)
                     && m.getInt("pilot", options.pilotRays, &why) && m.getInt("refine", refine, &why)
                     && m.getInt("check", check, &why)
                     && m.getInt("grid", options.frequency.grid_px, &why)

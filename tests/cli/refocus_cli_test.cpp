@@ -30,7 +30,8 @@ TEST(RefocusCli, StatsPrintOneJsonObjectWithTheCounts)
     const std::string deep = renderDeepEdges(dir);
     for (const char* command :
          {"--refocus:spp=4", "--refocus:adaptive=1:quality=200", "--refocus:adaptive=1:quality=200:refine=0:pilot=4",
-          "--refocus:adaptive=1:quality=200:spectrum=64", "--refocus:adaptive=1:quality=200:mindensity=0.1:check=0"}) {
+          "--refocus:adaptive=1:quality=200:spectrum=64", "--refocus:adaptive=1:quality=200:mindensity=0.1:check=0",
+          "--refocus:adaptive=1:quality=200:densityscale=0.1"}) {
         const auto r = runFocustool({deep, kEdgesLens, command, "--stats", "-o", dir + "/out.exr"});
         ASSERT_EQ(r.exitCode, 0) << command << ": " << r.err;
         const nlohmann::json stats = nlohmann::json::parse(r.out, nullptr, false);
@@ -51,7 +52,8 @@ TEST(RefocusCli, ProblemsAreOneLineErrors)
     const std::string deep = renderDeepEdges(dir);
     for (const char* bad : {"--refocus:spp=0", "--refocus:spp=many", "--refocus:adaptive=1:quality=-1",
                             "--refocus:adaptive=1:pilot=0", "--refocus:adaptive=1:spectrum=8", "--refocus:bogus=1",
-                            "--refocus:adaptive=1:check=yes"}) {
+                            "--refocus:adaptive=1:check=yes", "--refocus:adaptive=1:densityscale=2",
+                            "--refocus:adaptive=1:densityscale=-0.5"}) {
         const auto r = runFocustool({deep, kEdgesLens, bad});
         EXPECT_EQ(r.exitCode, 1) << bad;
         EXPECT_EQ(focus::test::lineCount(r.err), 1) << bad << ": " << r.err;
