@@ -99,7 +99,7 @@ OIIO::ImageBuf colourOf(const OIIO::ImageBuf& proxy, OIIO::ROI roi, int nthreads
 
 /// Every sampled pixel draws at least ⌊ρ⌋ samples, its film strata: where the maps' ρ exceeds 1 the texture
 /// varies within the pixel, and one ray would point-sample its area (a densityScale below 1 alone would leave it
-/// one: `edges`' in-focus checker, 2 px squares, went 0.75 off at single pixels).
+/// one where the lens variance is nil: pixels of `edges`' checker in focus went 0.75 off).
 void withAreaStrata(ImageSamples& image, const MapReader& density)
 {
     for (size_t i = 0; i < image.pixels.size(); ++i)

@@ -86,7 +86,6 @@ float largestDifference(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
     return worst;
 }
 
-/// 64 × 64: squares 16 px wide nearly in focus (CoC radius 1.2 px) left, a ramp blurred to a radius of 6 px right.
 /// edges rendered deep at 96×64, its lens at f/1.4 focused on the checker at 3 m, and a uniform spp=1024 refocus.
 struct EdgesCase {
     focus::Scene scene = loadSample("edges.json");
@@ -95,6 +94,7 @@ struct EdgesCase {
     OIIO::ImageBuf reference = refocused(deep, lens, uniform(1024));
 };
 
+/// 64 × 64: squares 16 px wide nearly in focus (CoC radius 1.2 px) left, a ramp blurred to a radius of 6 px right.
 OIIO::ImageBuf checkerBesideBlurredRamp(const focus::Lens& lens)
 {
     const float nearZ = float(focus::test::depthForCocRadius(lens, -6.0, 64));
@@ -222,7 +222,7 @@ TEST(Refocus, SharedSamplesKeepTheEdgesOfASharpCheckerWhereTheProxyShowsThem)
 TEST(Refocus, AScaledDownDensitySharesMoreAndKeepsEachSampledPixelsStrata)
 {
     // edges at f/1.4, focused on its checker: the maps' ρ is 2–4 over the sharp squares, where a pixel's value
-    // varies with where in it a ray starts though its lens variance is nil (n = 1). At a tenth of ρ the pixels
+    // varies with where in it a ray starts though its predicted lens variance is nil (n = 1). At a tenth of ρ the pixels
     // the check gives a sample still draw ⌊ρ⌋ of them, their area's strata; with one ray each they came out
     // 3.1× the default's RMSE (single pixels 0.75 off), with the strata 1.04×.
     const EdgesCase edges;

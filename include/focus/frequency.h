@@ -49,7 +49,9 @@ struct FrequencyOptions {
 /// the visible surface's own silhouette, the farther surface beside it too, seen through the visible one as an
 /// occluder (its ξ if wider: a blurred post's pixels show the sharp wall past its edges). Each grid pixel
 /// speaks for the pixels of the four grid cells around it, which keep the largest ξ and σ² that reach them
-/// (§3.1).
+/// (§3.1), each σ² raised (up to 1.5×) where the pixel's own spread — the variance of the input over its CoC
+/// disc, on its layer — exceeds that spread's mean over the window its spectrum was taken from: the spectrum
+/// predicts its window's mean, the pixels over the busy parts of an uneven texture see more.
 /// What keeps it conservative where the input is all it knows: the input's pixels taken as box means of the
 /// radiance, whose power at the pixel scale the lens rays see undimmed (sinc² undone); power past the input's
 /// Nyquist frequency as much as its top octave holds (an antialiased input has lost it); an occluder's

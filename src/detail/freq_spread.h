@@ -35,8 +35,9 @@ public:
     /// predicted variance is raised by.
     double raise(int x, int y, double windowMean) const;
 
-    /// The most a pixel's variance is raised: the window's spectrum bounds how unevenly a texture it resolves
-    /// can lie, and the measured lens variance of the sample scenes' busiest pixels stays within it.
+    /// The most a pixel's variance is raised, as measured (§4.1 on the three sample scenes at 112–192 px): with
+    /// 1.5 the bound holds at 96.9 % of the pixels or more at every size, where the spectra alone fell to 89.7 %;
+    /// 2 bounds a point more for ~10 % on the median over-prediction.
     static constexpr double kMostRaise = 1.5;
 
 private:
