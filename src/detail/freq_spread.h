@@ -36,7 +36,7 @@ public:
     double raise(int x, int y, double windowMean) const;
 
     /// The most a pixel's variance is raised, as measured (§4.1 on the three sample scenes at 112–192 px): with
-    /// 1.5 the bound holds at 96.9 % of the pixels or more at every size, where the spectra alone fell to 89.7 %;
+    /// 1.5 the bound holds at 97.0 % of the pixels or more at every size, where the spectra alone fell to 89.7 %;
     /// 2 bounds a point more for ~10 % on the median over-prediction.
     static constexpr double kMostRaise = 1.5;
 
