@@ -14,13 +14,11 @@ namespace focus::detail {
 
 namespace {
 
-/// When a grid pixel became known (0: from the samples; step n: by the n-th ring), 16 bits: the grid is the
-/// in-fill's peak (a background slab's spans the padded frame), and the steps stay far below this.
+/// When a grid pixel is known (0: from the samples; step n: by the n-th ring, set as it joins that ring), 16 bits:
+/// the grid is the in-fill's peak (a background slab's spans the padded frame), and the steps stay far below this.
 using Step = uint16_t;
 constexpr Step kUnknown = UINT16_MAX;
-/// An unknown pixel already in the next ring.
-constexpr Step kQueued = UINT16_MAX - 1;
-constexpr int kLastStep = UINT16_MAX - 2;
+constexpr int kLastStep = UINT16_MAX - 2;  // its next ring's step is not kUnknown
 
 /// A grid pixel's flags, one byte: it holds fragments or an estimate; an estimate there becomes a fragment.
 constexpr uint8_t kContent = 1, kReceives = 2;
@@ -127,9 +125,9 @@ void forNeighbours(const OIIO::ROI& w, int x, int y, F f)
                 f(x + dx, y + dy);
 }
 
-/// The unknown pixels next to a known one holding fragments: the first ring (the estimate spreads from the slab's
-/// surfaces; where none are near, the unknown stays empty).
-std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
+/// The unknown pixels next to a known one holding fragments, marked known at step 1: the first ring (the estimate
+/// spreads from the slab's surfaces; where none are near, the unknown stays empty).
+std::vector<size_t> firstRing(SlabGrid& grid, int nthreads)
 {
     std::vector<std::vector<size_t>> rows(static_cast<size_t>(grid.window.height()));
     OIIO::parallel_for(int64_t(grid.window.ybegin), int64_t(grid.window.yend), [&](int64_t y64) {
@@ -151,21 +149,25 @@ std::vector<size_t> firstRing(const SlabGrid& grid, int nthreads)
     std::vector<size_t> ring;
     for (const std::vector<size_t>& row : rows)
         ring.insert(ring.end(), row.begin(), row.end());
+    for (size_t p : ring)  // after every row has looked at its neighbours' steps
+        grid.knownAt[p] = 1;
     return ring;
 }
 
 /// Ring `step`: every pixel takes the mean of the pixels within `reach` known before this step (the slab's own
 /// blur averages the estimate over its circle of confusion anyway, and a wider mean does not copy one row of a
-/// fine texture into the hole), then is known.
+/// fine texture into the hole), in place: the ring's pixels are known at this step, not before it, so none reads
+/// another's and the order does not matter.
 void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int reach, int nthreads)
 {
     const int C = grid.channels, W = grid.window.width();
     const int threads = ring.size() < kSmallRing ? 1 : nthreads;
-    std::vector<float> values(ring.size() * size_t(C), 0.0f), radius(ring.size(), 0.0f);
-    std::vector<uint8_t> content(ring.size(), 0);
-    // Each pixel of the ring reads only pixels known before this step and writes its own entry: any order.
     OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {
-        const int x = grid.window.xbegin + int(ring[i] % size_t(W)), y = grid.window.ybegin + int(ring[i] / size_t(W));
+        const size_t p = ring[i];
+        const int x = grid.window.xbegin + int(p % size_t(W)), y = grid.window.ybegin + int(p / size_t(W));
+        float* mean = grid.valuesAt(p);
+        std::fill_n(mean, C, 0.0f);
+        float radius = 0.0f;
         int known = 0, withContent = 0;
         const OIIO::ROI box(std::max(x - reach, grid.window.xbegin), std::min(x + reach + 1, grid.window.xend),
                             std::max(y - reach, grid.window.ybegin), std::min(y + reach + 1, grid.window.yend));
@@ -176,32 +178,24 @@ void fillRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int re
                     continue;
                 ++known;
                 for (int c = 0; c < C; ++c)
-                    values[i * size_t(C) + size_t(c)] += grid.valuesAt(q)[c];
+                    mean[c] += grid.valuesAt(q)[c];
                 if (grid.content(q)) {
-                    radius[i] += grid.radius[q];
+                    radius += grid.radius[q];
                     ++withContent;
                 }
             }
         for (int c = 0; c < C; ++c)
-            values[i * size_t(C) + size_t(c)] /= float(known);
-        if (withContent > 0) {
-            radius[i] /= float(withContent);
-            content[i] = 1;
-        }
-    }, parallelItems(threads));
-    OIIO::parallel_for(size_t(0), ring.size(), [&](size_t i) {  // the ring's pixels are distinct
-        std::copy_n(&values[i * size_t(C)], C, grid.valuesAt(ring[i]));
-        grid.radius[ring[i]] = radius[i];
-        grid.setContent(ring[i], content[i]);
-        grid.knownAt[ring[i]] = step;
+            mean[c] /= float(known);
+        grid.radius[p] = withContent > 0 ? radius / float(withContent) : 0.0f;
+        grid.setContent(p, withContent > 0);
     }, parallelItems(threads));
 }
 
 /// The unknown neighbours of the pixels of `ring` (in scan order) that received something, in scan order, marked
-/// kQueued. In bands of grid rows shared by the threads, each row's own such neighbours found from the ring's
-/// pixels in the rows beside it, so that every row is marked by one task (the rings were the in-fill's serial
-/// part).
-std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, int nthreads)
+/// known at `step`: the next ring. In bands of grid rows shared by the threads, each row's such neighbours found
+/// from the ring's pixels in the rows beside it, so that every row is marked by one task (the rings were the
+/// in-fill's serial part).
+std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, Step step, int nthreads)
 {
     if (ring.empty())
         return {};
@@ -222,7 +216,7 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, in
                 const size_t x = *p % W;
                 for (size_t qx = x == 0 ? 0 : x - 1; qx <= std::min(W - 1, x + 1); ++qx)
                     if (const size_t q = r * W + qx; q != *p && grid.knownAt[q] == kUnknown) {
-                        grid.knownAt[q] = kQueued;
+                        grid.knownAt[q] = step;
                         out.push_back(q);
                     }
             }
@@ -301,7 +295,7 @@ long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const
     std::vector<size_t> ring = firstRing(grid, nthreads);
     for (Step step = 1; step <= steps && !ring.empty(); ++step) {
         fillRing(grid, ring, step, reach, nthreads);
-        ring = nextRing(grid, ring, nthreads);
+        ring = nextRing(grid, ring, Step(step + 1), nthreads);
     }
     for (size_t p : ring)  // queued for a ring past the last step: unknown after all
         grid.knownAt[p] = kUnknown;
