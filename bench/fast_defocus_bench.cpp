@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "bench_frames.h"
+#include "machine_scaling.h"
 #include "focus/defocus.h"
 #include "focus/image_io.h"
 #include "focus/tuned_heap.h"
@@ -283,7 +284,8 @@ void printSummary()
         return;
     std::printf("\nx base: time over the baseline's; cpu s: all threads' CPU time; speedup: scatter time over fft "
                 "time; RMSE and max error of the colour over the scatter's mean colour; mem: peak resident memory "
-                "added by the run (output included) over the input's size (flat: RGBA+Z float; deep: its samples' values)\n");
+                "added by the run (output included) over the input's size (flat: RGBA+Z float; deep: its samples' "
+                "values)\n");
     const double mp = kWidth * kHeight * 1e-6;
     std::printf("\nbaseline: the scatter (method=layered), flat 1080p, disc, max CoC 4 px: %.0f ms, %.2f MP/s\n",
                 baseline->seconds * 1e3, mp / baseline->seconds);
@@ -312,15 +314,32 @@ void printSummary()
                             deep ? "deep" : "flat", focus::psfKindName(psf), large->seconds / small->seconds,
                             large->cpuSeconds / small->cpuSeconds, deep ? "" : ", fastest of 3 rounds");
         }
+}
+
+/// One thread against two: the thread rounds, then the machine's own scaling measured right after them (the
+/// ceiling the memory traffic sets, beside arithmetic alone), since both drift from minute to minute here.
+void printThreadSummary()
+{
+    bool any = false;
     for (double d : kThreadCocDiameters_px) {
         const Result* one = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 1);
         const Result* two = find(false, focus::PsfKind::Disc, d, focus::DefocusMethod::Fft, 2);
-        if (one && two)
-            std::printf("fft flat disc CoC %.0f px, %d rounds: fastest 1 thread %.0f ms, 2 threads %.0f ms: %.2fx; "
-                        "median of the rounds' ratios %.2fx\n",
-                        d, kThreadRounds, one->seconds * 1e3, two->seconds * 1e3, one->seconds / two->seconds,
-                        medianThreadRatio(d));
+        if (!one || !two)
+            continue;
+        if (!any)
+            std::printf("\n");
+        any = true;
+        std::printf("fft flat disc CoC %.0f px, %d rounds: fastest 1 thread %.0f ms, 2 threads %.0f ms: %.2fx; "
+                    "median of the rounds' ratios %.2fx\n",
+                    d, kThreadRounds, one->seconds * 1e3, two->seconds * 1e3, one->seconds / two->seconds,
+                    medianThreadRatio(d));
     }
+    if (!any)
+        return;
+    std::printf("this machine right after, one thread against two (fastest of 5; memory: a 256 MiB buffer):");
+    for (const focus::bench::Scaling& s : focus::bench::machineScaling())
+        std::printf(" %s %.2fx;", s.name, s.speedup());
+    std::printf("\n");
 }
 
 /// The peak memory of one case over its input, measured in a child forked before any frame or thread exists:
@@ -403,6 +422,7 @@ int main(int argc, char** argv)
     Reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     printSummary();
+    printThreadSummary();
     benchmark::Shutdown();
     return 0;
 }

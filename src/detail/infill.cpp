@@ -202,12 +202,19 @@ std::vector<size_t> nextRing(SlabGrid& grid, const std::vector<size_t>& ring, St
     const size_t W = size_t(grid.window.width());
     const size_t r0 = ring.front() / W == 0 ? 0 : ring.front() / W - 1;
     const size_t r1 = std::min(size_t(grid.window.height()), ring.back() / W + 2);  // rows [r0, r1)
-    const size_t bands = ring.size() < kSmallRing ? 1 : std::min(r1 - r0, size_t(kRingBands));
+    const size_t bands = ring.size() < kSmallRing ? 1 : size_t(kRingBands);
+    // Band b starts at the row of the ring's (b/bands)-th pixel, so that the bands hold as many of its pixels
+    // each: a ring's top and bottom rows hold long runs and its sides two pixels a row, so bands of equal rows
+    // left one thread the runs (two threads took as long as one).
+    std::vector<size_t> bandRow(bands + 1, r1);
+    bandRow[0] = r0;
+    for (size_t b = 1; b < bands; ++b)
+        bandRow[b] = std::max(bandRow[b - 1], ring[ring.size() * b / bands] / W);
     std::vector<std::vector<size_t>> found(bands);
     OIIO::parallel_for(size_t(0), bands, [&](size_t b) {
         std::vector<size_t> out;  // found[b]'s header shares a line with its neighbours', which other threads grow
         auto first = ring.begin();
-        for (size_t r = r0 + (r1 - r0) * b / bands; r < r0 + (r1 - r0) * (b + 1) / bands; ++r) {
+        for (size_t r = bandRow[b]; r < bandRow[b + 1]; ++r) {
             const size_t rowBegin = out.size();
             first = std::lower_bound(first, ring.end(), (r == 0 ? 0 : r - 1) * W);
             for (auto p = first; p != ring.end() && *p < (r + 2) * W; ++p) {
