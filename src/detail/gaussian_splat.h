@@ -28,10 +28,11 @@ public:
                      int neighbours, const OIIO::ROI& roi);
     ~ScatteredSamples();
 
-    /// What one thread reuses from pixel to pixel.
+    /// What one thread reuses from pixel to pixel (in any order: it changes only how fast rebuild is).
     struct Scratch {
         std::vector<std::pair<double, uint32_t>> nearest, wider;
         std::vector<double> sum, h;
+        bool fitted = false;  ///< the last pixel was rebuilt by the quadratic fit
     };
     /// pixel[0, nch) ← the value rebuilt at pixel (x, y).
     void rebuild(int x, int y, float* pixel, Scratch& scratch) const;
