@@ -8,9 +8,10 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
-option(FOCUS_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(FOCUS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FOCUS_BUILD_TESTS "Build the GoogleTest suite (skipped when GoogleTest is not found)" ON)
+option(FOCUS_BUILD_BENCH "Build the Google Benchmark programs (skipped when Google Benchmark is not found)" ON)
 option(FOCUS_SANITIZE "Instrument everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FOCUS_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang; implies FOCUS_SANITIZE)" OFF)
 
@@ -23,57 +24,57 @@ if(FOCUS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# Dependencies, all from Debian (see ../shared/notes/build-on-debian.md for the quirks handled below).
-find_package(OpenImageIO CONFIG REQUIRED)
-find_package(OpenEXR CONFIG REQUIRED)
-find_package(Imath CONFIG REQUIRED)
-find_package(TBB CONFIG REQUIRED)
-find_package(OpenColorIO CONFIG REQUIRED PATHS /usr/share/cmake)
-find_package(nlohmann_json CONFIG REQUIRED)
-# Debian's FindOpenVDB; it needs TBB's config found first (above).
-list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
-find_package(OpenVDB REQUIRED COMPONENTS openvdb)
-
-# Debian quirk: OIIO's target names a non-existent /usr/include/opencv4.
-foreach(tgt OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
-  get_target_property(_inc ${tgt} INTERFACE_INCLUDE_DIRECTORIES)
-  if(_inc)
-    list(FILTER _inc EXCLUDE REGEX "opencv")
-    set_target_properties(${tgt} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_inc}"
-                                            INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
-  endif()
-endforeach()
-# Debian quirk: OCIO's target points at /include.
-set_target_properties(OpenColorIO::OpenColorIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES /usr/include)
+include(FocusDependencies)
 
 set(FOCUS_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
-# The library: one .cpp per public header.
-file(GLOB FOCUS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/detail/*.cpp)
+# The library, focus::focus: include/focus/ is its API, src/<stage>/ its implementation (docs/architecture.md).
+set(FOCUS_STAGES math util io camera samples psf defocus frequency refocus render volume)
+set(FOCUS_SOURCES "")
+foreach(stage ${FOCUS_STAGES})
+  file(GLOB_RECURSE _stage_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND FOCUS_SOURCES ${_stage_sources})
+endforeach()
+list(FILTER FOCUS_SOURCES EXCLUDE REGEX "/src/volume/vdb/")
 add_library(focus SHARED ${FOCUS_SOURCES})
-target_include_directories(focus PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_library(focus::focus ALIAS focus)
+target_include_directories(focus PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                 PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(focus PUBLIC OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util
                                    OpenColorIO::OpenColorIO OpenEXR::OpenEXR OpenEXR::OpenEXRCore Imath::Imath TBB::tbb
                             PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(focus PRIVATE ${FOCUS_WARNINGS})
-target_compile_definitions(focus PRIVATE FOCUS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
-# OpenImageIO's headers are most of every translation unit's parse: precompiled once per target, the
-# Release build takes 320 s instead of 417 s on 2 cores.
+# OpenImageIO's headers are most of every translation unit's parse: precompiled once per target.
 target_precompile_headers(focus PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/parallel.h> <OpenImageIO/strutil.h>
                           <algorithm> <cmath> <string> <vector>)
-# OpenVDB's headers dominate build time, so one translation unit (src/vdb/) includes them, behind an
+# OpenVDB's headers dominate build time, so one translation unit (src/volume/vdb/) includes them, behind an
 # OpenVDB-free interface; only that object library sees OpenVDB's compile flags.
-add_library(focus_vdb OBJECT ${PROJECT_SOURCE_DIR}/src/vdb/fog_grids.cpp)
+add_library(focus_vdb OBJECT ${PROJECT_SOURCE_DIR}/src/volume/vdb/fog_grids.cpp)
 target_include_directories(focus_vdb PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(focus_vdb PRIVATE OpenVDB::openvdb OpenImageIO::OpenImageIO_Util Imath::Imath)
 target_compile_options(focus_vdb PRIVATE ${FOCUS_WARNINGS})
 target_link_libraries(focus PRIVATE focus_vdb $<LINK_ONLY:OpenVDB::openvdb>)
 
-# The commands: every plugins/<command>/ folder is linked into focustool and registers itself at start-up.
+# The shipped OCIO config, where the library looks for it beside itself: <libdir>/share/focus/configs in the
+# build tree, <prefix>/share/focus/configs (beside lib/) once installed.
+configure_file(${PROJECT_SOURCE_DIR}/configs/focus.ocio ${CMAKE_BINARY_DIR}/share/focus/configs/focus.ocio COPYONLY)
+
+# The command interface, focus::cli: Session, Modifiers, the registry and the plugin loader, and the helpers the
+# demonstration commands draw with. Shared, so focustool and every run-time plugin see one registry.
+file(GLOB FOCUS_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_library(focus_cli SHARED ${FOCUS_CLI_SOURCES})
+add_library(focus::cli ALIAS focus_cli)
+target_link_libraries(focus_cli PUBLIC focus PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(focus_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the header-only io/srgb.h
+target_compile_options(focus_cli PRIVATE ${FOCUS_WARNINGS})
+
+# The tool: tools/focustool/ (main, the process's heap tuning) and every plugins/<command>/ folder, each of
+# which registers its command at start-up.
+add_library(focus_tuned_heap OBJECT ${PROJECT_SOURCE_DIR}/tools/focustool/tuned_heap.cpp)
+target_include_directories(focus_tuned_heap INTERFACE ${PROJECT_SOURCE_DIR}/tools/focustool)
 file(GLOB FOCUS_PLUGIN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*.cpp)
-file(GLOB FOCUS_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/focustool/*.cpp)
-add_executable(focustool ${FOCUS_TOOL_SOURCES} ${FOCUS_PLUGIN_SOURCES})
-target_link_libraries(focustool PRIVATE focus nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+add_executable(focustool ${PROJECT_SOURCE_DIR}/tools/focustool/main.cpp ${FOCUS_PLUGIN_SOURCES})
+target_link_libraries(focustool PRIVATE focus_cli focus_tuned_heap nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(focustool PRIVATE ${FOCUS_WARNINGS})
 target_compile_definitions(focustool PRIVATE PROJECT_VERSION_STRING="${PROJECT_VERSION}")
 target_precompile_headers(focustool PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string> <vector>)
@@ -85,11 +86,19 @@ if(FOCUS_FUZZ)
   target_link_options(focus_read_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()
 if(FOCUS_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest CONFIG REQUIRED)
-  add_subdirectory(tests)
+  find_package(GTest 1.10 CONFIG)
+  if(GTest_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "GoogleTest not found: the tests are not built")
+  endif()
 endif()
 if(FOCUS_BUILD_BENCH)
-  find_package(benchmark CONFIG REQUIRED)
-  add_subdirectory(bench)
+  find_package(benchmark 1.5 CONFIG)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: the benchmarks are not built")
+  endif()
 endif()

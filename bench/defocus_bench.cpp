@@ -12,7 +12,7 @@
 
 #include "bench_frames.h"
 #include "focus/defocus.h"
-#include "focus/tuned_heap.h"
+#include "tuned_heap.h"
 
 namespace {
 

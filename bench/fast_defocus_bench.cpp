@@ -30,7 +30,7 @@
 #include "machine_scaling.h"
 #include "focus/defocus.h"
 #include "focus/image_io.h"
-#include "focus/tuned_heap.h"
+#include "tuned_heap.h"
 
 namespace {
 
@@ -169,6 +169,7 @@ focus::DefocusOptions optionsOf(const Case& c)
     options.psf.kind = c.psf;
     if (c.merged >= 0)
         options.fftMergedLevels = c.merged;
+    options.releaseFreedMemory = true;  // as focustool runs it
     return options;
 }
 

@@ -4,7 +4,7 @@
 // of five rounds (a 256 MiB buffer), one thread against two in the same run (machine_scaling.h).
 #include <cstdio>
 
-#include "focus/tuned_heap.h"
+#include "tuned_heap.h"
 #include "machine_scaling.h"
 
 int main(int, char** argv)

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "focus/tuned_heap.h"
+#include "tuned_heap.h"
 #include "focus/refocus.h"
 #include "focus/render.h"
 #include "focus/scene.h"

@@ -19,9 +19,6 @@ enum class LensValue { FocalLength, FilmBack, FNumber, FocusDistance };
 /// "focal length (focalLength)", …: the value and the attribute that would have given it.
 std::string describeLensValue(LensValue value);
 
-/// --lens's modifier for the value: "focal", "sensor", "fstop", "focus".
-const char* lensModifierFor(LensValue value);
-
 /// The camera-space → NDC projection of the header (worldToCamera⁻¹ · worldToNDC, row vectors as OpenEXR
 /// stores them); nullopt without both matrices or when the projection is not a perspective one.
 std::optional<Imath::M44d> cameraToNDC(const OIIO::ImageSpec& spec);

@@ -13,7 +13,8 @@ public:
     /// Returns nullptr with a one-line *error naming the file when it cannot be loaded.
     static std::shared_ptr<const ColorConfig> load(const std::string& path, std::string* error);
 
-    /// The shipped config (configs/focus.ocio), searched beside the executable and in the source tree.
+    /// The shipped config (configs/focus.ocio), looked for beside the library: share/focus/configs/ next to its
+    /// folder once installed, or inside it in the build tree. Empty when neither holds it.
     static std::string bundledConfigPath();
 
     const std::string& path() const;

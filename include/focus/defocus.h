@@ -93,6 +93,10 @@ struct DefocusOptions {
     bool focusMatte = false;
     /// true: eq. 22, divide the numerators by the common denominator. false: keep the numerators (flux-preserving).
     bool normalize = true;
+    /// Layered and Fft: between passes, hand the heap's freed memory back to the kernel (glibc's malloc_trim), so
+    /// that what one pass freed is not resident under the next one's peak. Process-wide, hence off by default: a
+    /// tool that owns its process sets it (focustool does), a host application decides for itself.
+    bool releaseFreedMemory = false;
     /// Called with the fraction done (0–1) from the calling thread; may be empty.
     std::function<void(float)> progress;
     DefocusStats* stats = nullptr;

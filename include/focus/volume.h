@@ -22,7 +22,7 @@
 namespace focus {
 
 namespace detail {
-struct FogGrids;  // the OpenVDB grids, behind a pointer so that only src/vdb/ includes OpenVDB
+struct FogGrids;  // the OpenVDB grids, behind a pointer so that only src/volume/vdb/ includes OpenVDB
 }
 
 /// Which grids of a VDB file make the fog. Empty = not used; a named grid the file lacks is an error.

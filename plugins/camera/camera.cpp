@@ -4,7 +4,7 @@
 // focus:sceneUnits). Its modifiers override what the header says or supply what it lacks; the lens ones are
 // --lens's and are checked as --lens checks them.
 #include "focus/camera.h"
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/image_io.h"
 #include "focus/volume_camera.h"
 

@@ -1,6 +1,6 @@
 // Colour commands: which OCIO config to use, what the next input and output are encoded in, and an explicit
 // conversion of the top image, as in oiiotool.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // --deepmerge replaces the two top images, deep passes of one shot, with their merge (as oiiotool's: every
 // pixel's samples interleaved by depth, split and merged where they overlap, and culled behind opaque ones).
-#include "focus/command.h"
+#include "focus/cli/command.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 

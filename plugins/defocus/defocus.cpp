@@ -4,7 +4,7 @@
 // the frequency domain, §5; method=layered scatters every sample) or normalised per pixel (eq. 22,
 // method=potmesil).
 #include "focus/camera.h"
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/defocus.h"
 #include "focus/non_finite.h"
 
@@ -247,28 +247,17 @@ std::string unusableSamples(const focus::Modifiers& m, long long nonFinite, long
 }
 
 /// The session's lens, or without --lens the one the image's header describes (--camera's rule).
-bool chooseLens(focus::Session& s, const focus::StackImage& top, focus::Lens& lens)
-{
-    lens = s.lens;
-    if (s.lensGiven)
-        return true;
-    std::string why;
-    if (focus::lensFromHeader(top.buf->spec(), lens, &why))
-        return true;
-    return s.fail("--defocus needs a lens: --lens:focal=…:fstop=…:focus=… or --camera with what is missing (" +
-                  top.name + ": " + why + ")");
-}
-
 bool runDefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
     focus::StackImage* top = s.top("--defocus");
     focus::Lens lens;
-    if (!top || !chooseLens(s, *top, lens))
+    if (!top || !s.lensFor("--defocus", *top, lens))
         return false;
     focus::DefocusOptions options;
     std::string why;
     if (!readOptions(m, options, why))
         return s.fail("--defocus: " + why);
+    options.releaseFreedMemory = true;  // focustool owns its process
     // Non-square pixels: a circle on the film spans fewer pixels across than down.
     if (!m.has("aspect"))
         options.psf.aspect = 1.0 / focus::pixelAspectRatio(top->buf->spec());

@@ -1,6 +1,6 @@
 // --depth FILE attaches the depth AOV in FILE to the top image as its Z channel, for renders that write depth
 // beside the beauty pass rather than in it.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/image_io.h"
 #include "focus/read.h"
 

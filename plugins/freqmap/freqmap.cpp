@@ -1,6 +1,6 @@
 // --freqmap replaces the top image (RGBA + depth, flat or deep) with the frequency maps of Soler et al. 2009
 // through the session's lens: bandwidth, density, lensvariance, lenssamples; png=1 also writes previews.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/frequency.h"
 #include "focus/image_io.h"
 

@@ -1,7 +1,7 @@
 // -i reads an image onto the stack (converted to scene-linear), -o writes the top (encoded for its file type),
 // --info describes the top, --ch selects, reorders, renames or fills channels with oiiotool's syntax.
 #include "focus/color.h"
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/image_io.h"
 
 #include <OpenImageIO/filesystem.h>

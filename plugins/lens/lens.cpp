@@ -1,5 +1,5 @@
 // --lens sets the lens for the commands after it; --lensinfo prints its depth-of-field figures as JSON.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/lens.h"
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 // --mosaic COLUMNS pops the whole stack (or :count=N images) and pushes them side by side.
-#include "focus/command.h"
-#include "focus/mosaic.h"
+#include "focus/cli/command.h"
+#include "focus/cli/mosaic.h"
 
 namespace {
 

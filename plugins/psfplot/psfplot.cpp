@@ -4,8 +4,8 @@
 
 #include <OpenImageIO/strutil.h>
 
-#include "focus/command.h"
-#include "focus/psf_plot.h"
+#include "focus/cli/command.h"
+#include "focus/cli/psf_plot.h"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // stratified lens sampling (adaptive=0, the baseline) or the adaptive sampling of Soler et al. 2009 §3.4
 // (adaptive=1). With the global --stats it prints {image_samples, lens_rays, seconds} as JSON on stdout.
 #include "focus/camera.h"
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/refocus.h"
 
 #include <OpenImageIO/strutil.h>
@@ -61,11 +61,10 @@ bool runRefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<
     focus::StackImage* top = s.top("--refocus");
     if (!top)
         return false;
-    focus::Lens lens = s.lens;
+    focus::Lens lens;
+    if (!s.lensFor("--refocus", *top, lens))
+        return false;
     std::string why;
-    if (!s.lensGiven && !focus::lensFromHeader(top->buf->spec(), lens, &why))
-        return s.fail("--refocus needs --lens:focal=…:fstop=…:focus=… or a lens in the header of " + top->name
-                      + " (" + why + ")");
     focus::RefocusOptions options;
     focus::RefocusStats stats;
     options.stats = &stats;

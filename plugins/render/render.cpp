@@ -1,6 +1,6 @@
 // --scene loads a scene description for the --render commands after it; --render draws it (pinhole, deep or
 // through the --lens thin lens) and pushes the image.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/render.h"
 #include "focus/scene.h"
 

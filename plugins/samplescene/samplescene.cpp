@@ -1,6 +1,6 @@
 // --samplescene pushes the bundled procedural RGBA+Z scene (the input of the README's main command).
-#include "focus/command.h"
-#include "focus/sample_scene.h"
+#include "focus/cli/command.h"
+#include "focus/cli/sample_scene.h"
 
 namespace {
 

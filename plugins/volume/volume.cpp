@@ -1,7 +1,7 @@
 // --vdbdeep turns an OpenVDB fog volume (the top image, read from a
 // .vdb file, or file=) into deep volume samples for that camera; --makefog writes a procedural fog volume.
 // The camera --vdbdeep renders through is the session's, set by --camera (plugins/camera).
-#include "focus/command.h"
+#include "focus/cli/command.h"
 #include "focus/fog_shape.h"
 #include "focus/volume.h"
 

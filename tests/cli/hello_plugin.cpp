@@ -1,5 +1,5 @@
 // A command module of the kind users drop on FOCUS_PLUGIN_PATH: it exports focus_register_plugin.
-#include "focus/command.h"
+#include "focus/cli/command.h"
 
 #include <ostream>
 

@@ -1,0 +1,280 @@
+#include "focus/cli/command.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/strutil.h>
+#include <OpenImageIO/sysutil.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <dlfcn.h>
+#include <iostream>
+#include <unistd.h>
+
+namespace focus {
+
+Modifiers Modifiers::parse(const std::string& argument, std::string* command)
+{
+    Modifiers m;
+    std::vector<std::string> parts = OIIO::Strutil::splits(argument, ":");
+    if (command)
+        *command = parts.empty() ? argument : parts[0];
+    for (size_t i = 1; i < parts.size(); ++i) {
+        const std::string& p = parts[i];
+        if (p.empty())
+            continue;
+        const size_t eq = p.find('=');
+        if (eq == std::string::npos)
+            m.values_[p] = "1";
+        else
+            m.values_[p.substr(0, eq)] = p.substr(eq + 1);
+    }
+    return m;
+}
+
+std::string Modifiers::get(const std::string& key, const std::string& fallback) const
+{
+    auto it = values_.find(key);
+    return it == values_.end() ? fallback : it->second;
+}
+
+bool Modifiers::getNumber(const std::string& key, double& value, std::string* error) const
+{
+    auto it = values_.find(key);
+    if (it == values_.end())
+        return true;
+    const char* text = it->second.c_str();
+    char* end = nullptr;
+    const double parsed = std::strtod(text, &end);
+    if (it->second.empty() || *end != '\0' || !std::isfinite(parsed)) {
+        if (error)
+            *error = "modifier " + key + "=" + it->second + " is not a number";
+        return false;
+    }
+    value = parsed;
+    return true;
+}
+
+bool Modifiers::getInt(const std::string& key, int& value, std::string* error) const
+{
+    double d = value;
+    if (!getNumber(key, d, error))
+        return false;
+    if (d != std::floor(d) || std::abs(d) > 1e9) {
+        if (error)
+            *error = "modifier " + key + "=" + get(key) + " is not a whole number";
+        return false;
+    }
+    value = int(d);
+    return true;
+}
+
+bool Modifiers::getNumbers(const std::string& key, size_t count, std::vector<double>& values,
+                           std::string* error) const
+{
+    if (!has(key))
+        return true;
+    const std::string text = get(key);
+    std::vector<double> parsed;
+    for (const std::string& item : OIIO::Strutil::splits(text, ",")) {
+        char* end = nullptr;
+        const double value = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(value)) {
+            if (error)
+                *error = key + "=" + text + ": '" + item + "' is not a number";
+            return false;
+        }
+        parsed.push_back(value);
+    }
+    const bool fits = count ? parsed.size() == count : parsed.size() == 1 || parsed.size() == 3;
+    if (!fits) {
+        if (error)
+            *error = key + "=" + text + (count ? " must be " + std::to_string(count) + " numbers" : " must be 1 or 3 numbers");
+        return false;
+    }
+    values = parsed;
+    return true;
+}
+
+bool Modifiers::getVector(const std::string& key, Imath::V3d& v, std::string* error) const
+{
+    std::vector<double> xyz{v.x, v.y, v.z};
+    if (!getNumbers(key, 3, xyz, error))
+        return false;
+    v = Imath::V3d(xyz[0], xyz[1], xyz[2]);
+    return true;
+}
+
+Session::Session(std::ostream& out_, std::ostream& err_) : out(out_), err(err_) {}
+
+const ColorConfig* Session::colorConfig()
+{
+    if (!color) {
+        std::string why;
+        color = ColorConfig::load(colorConfigPath, &why);
+        if (!color) {
+            fail(why);
+            return nullptr;
+        }
+    }
+    return color.get();
+}
+
+namespace {
+
+/// Length of the well-formed UTF-8 sequence at text[i] (a multi-byte character), 0 when there is none.
+size_t utf8SequenceLength(const std::string& text, size_t i)
+{
+    const unsigned char lead = static_cast<unsigned char>(text[i]);
+    size_t length = 0;
+    if (lead >= 0xc2 && lead <= 0xdf)
+        length = 2;
+    else if (lead >= 0xe0 && lead <= 0xef)
+        length = 3;
+    else if (lead >= 0xf0 && lead <= 0xf4)
+        length = 4;
+    if (length == 0 || i + length > text.size())
+        return 0;
+    for (size_t k = 1; k < length; ++k)
+        if ((static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80)
+            return 0;
+    return length;
+}
+
+/// `text` with control characters and bytes that are not UTF-8 written as \xNN: one line, whatever a damaged
+/// file put in a library's message.
+std::string printableLine(const std::string& text)
+{
+    std::string line;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (const size_t n = c >= 0x80 ? utf8SequenceLength(text, i) : 0) {
+            line.append(text, i, n);
+            i += n - 1;
+        } else if (c >= 0x20 && c != 0x7f && c < 0x80)
+            line += char(c);
+        else
+            line += OIIO::Strutil::fmt::format("\\x{:02x}", c);
+    }
+    return line;
+}
+
+}  // namespace
+
+bool Session::fail(const std::string& message)
+{
+    if (error_.empty())
+        error_ = printableLine(message);
+    return false;
+}
+
+void Session::warn(const std::string& message)
+{
+    if (verbosity >= 1)
+        err << "focustool: warning: " << printableLine(message) << "\n";
+}
+
+StackImage* Session::top(const std::string& command, size_t needed)
+{
+    if (stack.size() < needed) {
+        fail(command + " needs " + std::to_string(needed) + " image" + (needed > 1 ? "s" : "")
+             + " on the stack, but there " + (stack.size() == 1 ? "is " : "are ") + std::to_string(stack.size()));
+        return nullptr;
+    }
+    return &stack.back();
+}
+
+bool Session::lensFor(const std::string& command, const StackImage& top, Lens& lens)
+{
+    lens = this->lens;
+    if (lensGiven)
+        return true;
+    std::string why;
+    if (lensFromHeader(top.buf->spec(), lens, &why))
+        return true;
+    return fail(command + " needs a lens: --lens:focal=…:fstop=…:focus=… or --camera with what is missing (" + top.name
+                + ": " + why + ")");
+}
+
+const char* lensModifierFor(LensValue value)
+{
+    switch (value) {
+    case LensValue::FocalLength: return "focal";
+    case LensValue::FilmBack: return "sensor";
+    case LensValue::FNumber: return "fstop";
+    case LensValue::FocusDistance: return "focus";
+    }
+    return "";
+}
+
+std::function<void(float)> Session::progress(const std::string& label)
+{
+    if (verbosity < 1 || !isatty(STDERR_FILENO))
+        return {};
+    return [label, &e = err](float done) {
+        const int width = 40;
+        const int filled = std::clamp(int(done * width + 0.5f), 0, width);
+        e << "\r" << label << " [" << std::string(size_t(filled), '#') << std::string(size_t(width - filled), ' ')
+          << "] " << int(done * 100.0f + 0.5f) << "%" << (done >= 1.0f ? "\n" : "") << std::flush;
+    };
+}
+
+void Session::info(const std::string& line)
+{
+    if (verbosity >= 2)
+        err << line << "\n";
+}
+
+CommandRegistry& CommandRegistry::global()
+{
+    static CommandRegistry registry;
+    return registry;
+}
+
+void CommandRegistry::add(Command command)
+{
+    auto same = [&](const Command& c) { return c.name == command.name; };
+    auto it = std::find_if(commands_.begin(), commands_.end(), same);
+    if (it != commands_.end())
+        *it = std::move(command);  // a later module overrides a built-in of the same name
+    else
+        commands_.push_back(std::move(command));
+}
+
+const Command* CommandRegistry::find(const std::string& name) const
+{
+    for (const auto& c : commands_)
+        if (c.name == name)
+            return &c;
+    return nullptr;
+}
+
+std::vector<std::string> loadPlugins(const std::string& searchPath, CommandRegistry& registry)
+{
+    std::vector<std::string> problems;
+    for (const std::string& dir : OIIO::Strutil::splits(searchPath, ":")) {
+        if (dir.empty() || !OIIO::Filesystem::is_directory(dir))
+            continue;
+        std::vector<std::string> files;
+        OIIO::Filesystem::get_directory_entries(dir, files, false, ".*\\.so$");
+        std::sort(files.begin(), files.end());
+        for (const std::string& file : files) {
+            void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+            if (!handle) {
+                problems.push_back("cannot load plugin " + file + ": " + dlerror());
+                continue;
+            }
+            auto entry = reinterpret_cast<RegisterPluginFn>(dlsym(handle, kRegisterPluginSymbol));
+            if (!entry) {
+                problems.push_back("plugin " + file + " does not export " + kRegisterPluginSymbol);
+                dlclose(handle);
+                continue;
+            }
+            entry(registry);  // the module stays loaded: its commands' code lives in it
+        }
+    }
+    return problems;
+}
+
+}  // namespace focus
