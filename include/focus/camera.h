@@ -37,6 +37,11 @@ double pixelAspectRatio(const OIIO::ImageSpec& spec);
 /// Values the header lacks keep lens's own; they are returned, in the order of LensValue.
 std::vector<LensValue> applyHeaderCamera(const OIIO::ImageSpec& spec, Lens& lens);
 
+/// Writes `lens` into the header as OpenEXR's standard attributes — focalLength (mm), aperture (the f-number;
+/// OIIO's FNumber), focus (m) — and focus:sensorWidth (mm), focus:sensorFit, focus:sceneUnits and focus:cocModel
+/// ("fov" or "potmesil") for what they cannot hold; lensFromHeader() reads back the same lens.
+void writeLensAttributes(OIIO::ImageSpec& spec, const Lens& lens);
+
 /// The lens of the header alone (over `lens`'s CoC model and criterion): false with a one-line *error naming
 /// every value the header lacks.
 bool lensFromHeader(const OIIO::ImageSpec& spec, Lens& lens, std::string* error);

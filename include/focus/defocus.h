@@ -12,6 +12,7 @@
 
 #include "focus/depth.h"
 #include "focus/lens.h"
+#include "focus/non_finite.h"
 #include "focus/psf.h"
 #include "focus/psf_bank.h"
 
@@ -37,6 +38,7 @@ enum class DefocusMethod {
 
 /// "layered", "potmesil", "fft"; nullopt otherwise.
 std::optional<DefocusMethod> parseDefocusMethod(const std::string& name);
+const char* defocusMethodName(DefocusMethod method);  ///< the name parseDefocusMethod takes
 
 struct DefocusStats {
     int bankLevels = 0;                   ///< levels of the bank (the largest, with per-channel wavelengths)
@@ -47,6 +49,7 @@ struct DefocusStats {
     size_t bankBytes = 0;
     long long samples = 0;                ///< input samples spread
     long long skippedSamples = 0;         ///< input samples whose depth is not a positive finite number
+    long long nonFiniteSamples = 0;       ///< input samples with NaN/Inf colour, handled by options.nonFinite
     // Layered only:
     int slabs = 0;                        ///< depth slabs holding fragments
     long long fragments = 0;              ///< samples after volume samples were cut where slabs meet
@@ -56,6 +59,14 @@ struct DefocusStats {
     double fragmentSeconds = 0.0;         ///< sorting the samples into slabs
     double inFillSeconds = 0.0;
     int fftKernels = 0;                   ///< Fft only: (slab, table) pairs convolved in the frequency domain
+    /// What was refocused by what: per layer of the input (one, named "", unless it is a multi-layer image),
+    /// its depth channel and the channels it spread.
+    struct Layer {
+        std::string name;
+        std::string depthChannel;
+        std::vector<std::string> spread;
+    };
+    std::vector<Layer> layers;
 };
 
 struct DefocusOptions {
@@ -63,13 +74,20 @@ struct DefocusOptions {
     PsfParams psf;
     /// The tables' ladder and interpolation; defocus() sets subpixelPhases to `supersample` and nthreads to its own.
     PsfBankOptions bank;
+    /// psf.aspect is the kernel's own (anamorphic bokeh); defocus() divides it by the input's pixel aspect ratio
+    /// (camera.h's pixelAspectRatio), since on non-square pixels a circle on the film spans fewer pixels across
+    /// than down.
     /// Lommel only: per-colour-channel wavelengths (R, G, B order, e.g. 610/550/465 nm); empty = psf.wavelength_nm
     /// for every channel. Each wavelength has its own bank and its own eq. 22 denominator.
     std::vector<double> channelWavelengths_nm;
     /// Input samples per output pixel along each axis (the paper's 1025² samples → 512² pixels is ≈ 2).
     int supersample = 1;
-    /// Depth channel name of a flat input; empty = "Z", else "depth.Z", else the first "*.Z".
+    /// Depth channel name of a flat input; empty = "Z", else "depth.Z", else the first "*.Z" — or, in a
+    /// multi-layer image (two or more layers with a depth of their own, samples/layers.h), each layer's own.
     std::string depthChannel;
+    /// A multi-layer flat input: refocus this layer alone (the output holds its channels only); empty = every
+    /// layer by its own depth, refused when a channel belongs to no layer with a depth.
+    std::string layer;
     /// How the input stores depth (flat and deep); the processors see planar depth in the lens's units.
     DepthInterpretation depth;
     /// Layered and Fft: the slabs' width in CoC radius near focus (px), and relative to the radius far from it.
@@ -93,6 +111,9 @@ struct DefocusOptions {
     bool focusMatte = false;
     /// true: eq. 22, divide the numerators by the common denominator. false: keep the numerators (flux-preserving).
     bool normalize = true;
+    /// Samples with NaN or infinite colour (non_finite.h): dropped (the default: they spread nothing) or clamped,
+    /// and counted in stats.nonFiniteSamples. A dropped sample counts among the skipped ones too.
+    NonFinitePolicy nonFinite = NonFinitePolicy::Drop;
     /// Layered and Fft: between passes, hand the heap's freed memory back to the kernel (glibc's malloc_trim), so
     /// that what one pass freed is not resident under the next one's peak. Process-wide, hence off by default: a
     /// tool that owns its process sets it (focustool does), a host application decides for itself.
@@ -106,8 +127,10 @@ struct DefocusOptions {
 /// channel named "*.Z". −1 when none, with a one-line reason in *error.
 int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, std::string* error);
 
-/// True for channels that are carried through unchanged rather than spread: depth (a last component Z, ZBack or
-/// depth: "Z", "depth.Z") and ids ("id", "objectId", "object_id", "mask.ID", cryptomatte layers).
+/// True for channels that hold data rather than light, which every refocus carries through unchanged (each output
+/// pixel takes the value of its nearest input sample, never an average): depth, ids, cryptomatte, normals,
+/// positions, UVs, motion vectors and the like, by the pass names of Blender, Arnold, RenderMan and Nuke. The
+/// table is in src/samples/data_channels.cpp; docs/commands.md lists it.
 bool isDataChannel(const std::string& channelName);
 
 /// Signed radius, in output pixels, of the circle of confusion of a sample at planar depth `sceneDepth` (in

@@ -1,5 +1,6 @@
 // The thin lens and aperture camera of Potmesil & Chakravarty 1982, §2.2–2.3.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "focus/units.h"
@@ -16,11 +17,23 @@ enum class CocModel {
     Potmesil,
 };
 
+/// Which side of the image the film back spans (Blender's sensor fit; Maya's film fit).
+enum class SensorFit {
+    Horizontal,  ///< the width (the default)
+    Vertical,    ///< the height
+    Auto,        ///< the larger side (Blender's default)
+};
+
+/// "horizontal", "vertical", "auto"; nullopt otherwise.
+std::optional<SensorFit> parseSensorFit(const std::string& name);
+const char* sensorFitName(SensorFit fit);
+
 struct Lens {
     double focalLength_mm = 50.0;
     double fNumber = 2.8;
     double focusDistance_mm = 2000.0;   ///< object distance D of the plane in focus
-    double sensorWidth_mm = 36.0;       ///< film-back width; maps film millimetres to image pixels
+    double sensorWidth_mm = 36.0;       ///< film back along the side sensorFit names; maps film mm to pixels
+    SensorFit sensorFit = SensorFit::Horizontal;
     LengthUnit sceneUnits = LengthUnit::Metre;  ///< unit of depth values in images (and of `focus=` on the CLI)
     CocModel cocModel = CocModel::FixedFieldOfView;
     /// Film-plane circle that still reads as a point, for the depth-of-field limits. 0 selects the paper's
@@ -67,6 +80,11 @@ struct DepthOfField {
 
 /// Near and far limits of acceptable sharpness (eqs. 4–7 for the paper's criterion).
 DepthOfField depthOfField(const Lens& lens);
+
+/// `lens` for an image of `width_px` × `height_px`, its film back the width: sensorWidth_mm scaled by width / height
+/// when the film spans the height (SensorFit::Vertical, or Auto on a portrait image), and sensorFit Horizontal. The
+/// refocus operations resolve their lens so; every other function here takes sensorWidth_mm as the width.
+Lens lensForImage(const Lens& lens, int width_px, int height_px);
 
 /// Scene units → mm, using lens.sceneUnits.
 double sceneToMillimetres(const Lens& lens, double sceneDepth);

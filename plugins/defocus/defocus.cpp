@@ -30,7 +30,9 @@ const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
     {"aspect", "kernel width / height (anamorphic bokeh; default 1)"},
     {"kernel", "image: the bokeh kernel image file (implies psf=image)"},
     {"supersample", "input samples per output pixel along each axis (default 1); the output is that much smaller"},
-    {"z", "depth channel of a flat image (default Z, else depth.Z, else the first *.Z)"},
+    {"z", "depth channel of a flat image (default Z, else depth.Z, else the first *.Z; in a multi-layer image "
+          "each layer's own)"},
+    {"layer", "multi-layer image: refocus this layer alone (its Depth.Z or Z); default every layer by its own depth"},
     {"depthmode", "how depth is stored: z (planar, default), radial (from the eye), inverse (1/z), normalized"},
     {"near", "depthmode=normalized: the depth of 0"},
     {"far", "depthmode=normalized: the depth of 1"},
@@ -189,6 +191,13 @@ bool readOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std:
 {
     focus::PsfParams& psf = options.psf;
     options.depthChannel = m.get("z");
+    options.layer = m.get("layer");
+    const auto policy = focus::parseNonFinitePolicy(m.get("nonfinite", "drop"));
+    if (!policy) {
+        why = "nonfinite=" + m.get("nonfinite") + " is not drop or clamp";
+        return false;
+    }
+    options.nonFinite = *policy;
     return readKind(m, psf, why)
            && readNumber(m, "wavelength", psf.wavelength_nm, positive, "be a positive number of nm", why)
            && readWavelengths(m, options, why) && readInt(m, "blades", psf.blades, 3, why)
@@ -216,26 +225,11 @@ std::string describe(const focus::DefocusOptions& options, const focus::DefocusS
     return line;
 }
 
-/// The input with its NaN/Inf colour samples dropped or clamped (nonfinite=): `in` itself when it has none.
-/// *count gets how many it had; nullptr after s.fail() for an unknown policy.
-const OIIO::ImageBuf* withFiniteColour(focus::Session& s, const focus::Modifiers& m, const OIIO::ImageBuf& in,
-                                       const std::string& depthChannel, OIIO::ImageBuf& fixed, long long* count)
-{
-    const auto policy = focus::parseNonFinitePolicy(m.get("nonfinite", "drop"));
-    if (!policy) {
-        s.fail("--defocus: nonfinite=" + m.get("nonfinite") + " is not drop or clamp");
-        return nullptr;
-    }
-    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), *policy,
-                                 s.nthreads);
-    return *count > 0 ? &fixed : &in;
-}
-
 /// One line for the samples that could not be spread as they were; empty when every one could. Dropped
 /// samples had their depth made NaN, so defocus() counted them among the skipped too.
-std::string unusableSamples(const focus::Modifiers& m, long long nonFinite, long long skipped)
+std::string unusableSamples(const focus::DefocusOptions& options, long long nonFinite, long long skipped)
 {
-    const bool dropped = m.get("nonfinite", "drop") == "drop";
+    const bool dropped = options.nonFinite == focus::NonFinitePolicy::Drop;
     const long long badDepth = std::max(0LL, skipped - (dropped ? nonFinite : 0));
     std::vector<std::string> parts;
     if (nonFinite > 0)
@@ -258,22 +252,18 @@ bool runDefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<
     if (!readOptions(m, options, why))
         return s.fail("--defocus: " + why);
     options.releaseFreedMemory = true;  // focustool owns its process
-    // Non-square pixels: a circle on the film spans fewer pixels across than down.
-    if (!m.has("aspect"))
-        options.psf.aspect = 1.0 / focus::pixelAspectRatio(top->buf->spec());
     focus::DefocusStats stats;
     options.stats = &stats;
     options.progress = s.progress("defocus");
-    OIIO::ImageBuf finiteInput;
-    long long nonFinite = 0;
-    const OIIO::ImageBuf* input = withFiniteColour(s, m, *top->buf, options.depthChannel, finiteInput, &nonFinite);
-    if (!input)
-        return false;
     auto result = std::make_shared<OIIO::ImageBuf>();
-    if (!focus::defocus(*result, *input, lens, options, {}, s.nthreads))
+    if (!focus::defocus(*result, *top->buf, lens, options, {}, s.nthreads))
         return s.fail("--defocus " + top->name + ": " + result->geterror());
     s.info(describe(options, stats));
-    if (const std::string warning = unusableSamples(m, nonFinite, stats.skippedSamples); !warning.empty())
+    for (const focus::DefocusStats::Layer& layer : stats.layers)
+        s.info("defocus: layer " + (layer.name.empty() ? std::string("(unprefixed)") : layer.name) + ": depth "
+               + layer.depthChannel + ", spread " + OIIO::Strutil::join(layer.spread, ","));
+    if (const std::string warning = unusableSamples(options, stats.nonFiniteSamples, stats.skippedSamples);
+        !warning.empty())
         s.warn(warning);
     top->buf = std::move(result);
     top->name = "defocus(" + top->name + ")";

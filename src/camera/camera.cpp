@@ -90,7 +90,10 @@ std::vector<LensValue> applyHeaderCamera(const OIIO::ImageSpec& spec, Lens& lens
         missing.push_back(LensValue::FocalLength);
     if (sensor)
         lens.sensorWidth_mm = *sensor;
-    else
+    if (const auto fit = parseSensorFit(spec.get_string_attribute("focus:sensorFit"));
+        fit && positiveAttribute(spec, "focus:sensorWidth"))
+        lens.sensorFit = *fit;  // the field of view's film back is the width
+    if (!sensor)
         missing.push_back(LensValue::FilmBack);
     if (const auto n = positiveAttribute(spec, "FNumber"))
         lens.fNumber = *n;
@@ -102,7 +105,21 @@ std::vector<LensValue> applyHeaderCamera(const OIIO::ImageSpec& spec, Lens& lens
         missing.push_back(LensValue::FocusDistance);
     if (const auto units = parseLengthUnit(spec.get_string_attribute("focus:sceneUnits")))
         lens.sceneUnits = *units;
+    const std::string model = spec.get_string_attribute("focus:cocModel");
+    if (model == "potmesil" || model == "fov")
+        lens.cocModel = model == "potmesil" ? CocModel::Potmesil : CocModel::FixedFieldOfView;
     return missing;
+}
+
+void writeLensAttributes(OIIO::ImageSpec& spec, const Lens& lens)
+{
+    spec.attribute("focalLength", float(lens.focalLength_mm));
+    spec.attribute("FNumber", float(lens.fNumber));
+    spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));
+    spec.attribute("focus:sensorWidth", float(lens.sensorWidth_mm));
+    spec.attribute("focus:sceneUnits", lengthUnitName(lens.sceneUnits));
+    spec.attribute("focus:cocModel", lens.cocModel == CocModel::Potmesil ? "potmesil" : "fov");
+    spec.attribute("focus:sensorFit", sensorFitName(lens.sensorFit));
 }
 
 bool lensFromHeader(const OIIO::ImageSpec& spec, Lens& lens, std::string* error)

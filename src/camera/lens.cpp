@@ -105,4 +105,33 @@ double sceneToMillimetres(const Lens& lens, double sceneDepth)
     return sceneDepth * millimetresPer(lens.sceneUnits);
 }
 
+std::optional<SensorFit> parseSensorFit(const std::string& name)
+{
+    if (name == "horizontal") return SensorFit::Horizontal;
+    if (name == "vertical") return SensorFit::Vertical;
+    if (name == "auto") return SensorFit::Auto;
+    return std::nullopt;
+}
+
+const char* sensorFitName(SensorFit fit)
+{
+    switch (fit) {
+    case SensorFit::Horizontal: return "horizontal";
+    case SensorFit::Vertical: return "vertical";
+    case SensorFit::Auto: return "auto";
+    }
+    return "";
+}
+
+Lens lensForImage(const Lens& lens, int width_px, int height_px)
+{
+    Lens resolved = lens;
+    const bool spansHeight = lens.sensorFit == SensorFit::Vertical
+                             || (lens.sensorFit == SensorFit::Auto && height_px > width_px);
+    if (spansHeight && height_px > 0)
+        resolved.sensorWidth_mm = lens.sensorWidth_mm * width_px / height_px;
+    resolved.sensorFit = SensorFit::Horizontal;
+    return resolved;
+}
+
 }  // namespace focus

@@ -1,5 +1,6 @@
 #include "focus/defocus.h"
 
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
 #include <OpenImageIO/timer.h>
 
@@ -12,6 +13,8 @@
 #include "defocus/layered_defocus.h"
 #include "defocus/sample_levels.h"
 #include "defocus/scatter.h"
+#include "focus/camera.h"
+#include "samples/layers.h"
 
 namespace focus {
 
@@ -34,23 +37,22 @@ int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, 
     return -1;
 }
 
-bool isDataChannel(const std::string& channelName)
-{
-    // The last component names the quantity: "Z", "depth.Z", "ZBack", "id", "objectId", "object_id", "mask.ID";
-    // cryptomatte layers hold id hashes and coverage.
-    const std::string last = channelName.substr(channelName.rfind('.') + 1);
-    const std::string lower = OIIO::Strutil::lower(last);
-    return lower == "z" || lower == "zback" || lower == "depth" || lower == "id"
-           || OIIO::Strutil::ends_with(lower, "_id") || OIIO::Strutil::ends_with(last, "Id")
-           || OIIO::Strutil::ends_with(last, "ID") || OIIO::Strutil::istarts_with(channelName, "crypto");
-}
-
 double sampleCocRadius_px(const Lens& lens, double sceneDepth, int inputWidth_px, int supersample)
 {
     if (!std::isfinite(sceneDepth) || !(sceneDepth > 0.0))
         return std::numeric_limits<double>::quiet_NaN();
     const double diameter_px = signedCircleOfConfusion_px(lens, sceneToMillimetres(lens, sceneDepth), inputWidth_px);
     return std::isfinite(diameter_px) ? 0.5 * diameter_px / supersample : std::numeric_limits<double>::quiet_NaN();
+}
+
+const char* defocusMethodName(DefocusMethod method)
+{
+    switch (method) {
+    case DefocusMethod::Layered: return "layered";
+    case DefocusMethod::Potmesil: return "potmesil";
+    case DefocusMethod::Fft: return "fft";
+    }
+    return "";
 }
 
 std::optional<DefocusMethod> parseDefocusMethod(const std::string& name)
@@ -159,10 +161,9 @@ bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens&
     return true;
 }
 
-}  // namespace
-
-bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
-             OIIO::ROI roi, int nthreads)
+/// One layer, or a whole image of one layer, through the processor options.method names.
+bool defocusLayer(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+                  OIIO::ROI roi, int nthreads)
 {
     std::string error;
     if (!checkRequest(src, lens, options, &error)) {
@@ -180,6 +181,167 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
         return false;
     }
     return defocusPotmesil(dst, planar, lens, options, roi, nthreads);
+}
+
+/// The layer record of a flat `spec` refocused by its channel `depth`: what it spread is all but depth and data.
+DefocusStats::Layer layerRecord(const std::string& name, const OIIO::ImageSpec& spec, int depth)
+{
+    DefocusStats::Layer layer{name, depth >= 0 ? spec.channel_name(depth) : "", {}};
+    for (int c = 0; c < spec.nchannels; ++c)
+        if (c != depth && !isDataChannel(spec.channel_name(c)))
+            layer.spread.push_back(spec.channel_name(c));
+    return layer;
+}
+
+std::string layerNames(const std::vector<detail::ChannelLayer>& layers)
+{
+    std::vector<std::string> names;
+    for (const detail::ChannelLayer& l : layers)
+        names.push_back(l.name.empty() ? "(unprefixed)" : l.name);
+    return OIIO::Strutil::join(names, ", ");
+}
+
+/// The layers to refocus (options.layer's, or all of them) with the data channels of no layer given to the
+/// first; false with *error when a layer is asked for that has no depth, or light belongs to no layer.
+bool chooseLayers(const OIIO::ImageSpec& spec, const DefocusOptions& options, std::vector<detail::ChannelLayer>& layers,
+                  std::string* error)
+{
+    std::vector<int> orphans;
+    layers = detail::channelLayers(spec, &orphans);
+    if (!options.layer.empty()) {
+        const auto it = std::find_if(layers.begin(), layers.end(),
+                                     [&](const detail::ChannelLayer& l) { return l.name == options.layer; });
+        if (it == layers.end()) {
+            *error = "no layer \"" + options.layer + "\" with a depth channel of its own (the layers: "
+                     + layerNames(layers) + ")";
+            return false;
+        }
+        layers = {*it};
+        return true;
+    }
+    std::vector<std::string> light;
+    for (int c : orphans)
+        if (!isDataChannel(spec.channel_name(c)))
+            light.push_back(spec.channel_name(c));
+    if (!light.empty()) {
+        *error = "channels " + OIIO::Strutil::join(light, ", ") + " belong to no layer with a depth of its own ("
+                 + layerNames(layers) + "): refocus one with layer=NAME, or name a depth with z=CHANNEL";
+        return false;
+    }
+    std::vector<int>& first = layers.front().channels;
+    first.insert(first.end(), orphans.begin(), orphans.end());
+    std::sort(first.begin(), first.end());
+    return true;
+}
+
+/// A multi-layer flat image: each chosen layer refocused by its own depth, the results in src's channel order,
+/// the channels a processor adds (coc, focus) named after their layer.
+bool defocusLayers(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+                   OIIO::ROI roi, int nthreads)
+{
+    std::vector<detail::ChannelLayer> layers;
+    std::string error;
+    if (!chooseLayers(src.spec(), options, layers, &error)) {
+        dst.errorfmt("{}", error);
+        return false;
+    }
+    DefocusStats total;
+    OIIO::ImageBuf all;
+    std::vector<std::string> added;
+    for (size_t i = 0; i < layers.size(); ++i) {
+        const detail::ChannelLayer& layer = layers[i];
+        OIIO::ImageBuf part, refocused;
+        if (!OIIO::ImageBufAlgo::channels(part, src, int(layer.channels.size()), layer.channels, {}, {}, true,
+                                          nthreads)) {
+            dst.errorfmt("{}", part.geterror());
+            return false;
+        }
+        DefocusOptions one = options;
+        DefocusStats stats;
+        one.depthChannel = src.spec().channel_name(layer.depthChannel);
+        one.layer.clear();
+        one.stats = &stats;
+        if (options.progress)
+            one.progress = [&, i](float f) { options.progress((float(i) + f) / float(layers.size())); };
+        if (!defocusLayer(refocused, part, lens, one, roi, nthreads)) {
+            dst.errorfmt("layer {}: {}", layer.name.empty() ? "(unprefixed)" : layer.name, refocused.geterror());
+            return false;
+        }
+        OIIO::ImageSpec& spec = refocused.specmod();
+        for (int c = part.nchannels(); c < spec.nchannels; ++c) {
+            spec.channelnames[size_t(c)] = (layer.name.empty() ? "" : layer.name + ".") + spec.channelnames[size_t(c)];
+            added.push_back(spec.channelnames[size_t(c)]);
+        }
+        total.samples += stats.samples, total.skippedSamples += stats.skippedSamples;
+        total.maxCocDiameter_px = std::max(total.maxCocDiameter_px, stats.maxCocDiameter_px);
+        total.layers.push_back(layerRecord(layer.name, part.spec(), part.spec().channelindex(one.depthChannel)));
+        OIIO::ImageBuf joined;
+        if (!all.initialized())
+            all = std::move(refocused);
+        else if (!OIIO::ImageBufAlgo::channel_append(joined, all, refocused, {}, nthreads)) {
+            dst.errorfmt("{}", joined.geterror());
+            return false;
+        }
+        else
+            all = std::move(joined);
+    }
+    // Back into src's channel order, then what the processors added.
+    std::vector<int> order;
+    std::vector<std::string> names;
+    for (const std::string& name : src.spec().channelnames)
+        if (all.spec().channelindex(name) >= 0)
+            order.push_back(all.spec().channelindex(name)), names.push_back(name);
+    for (const std::string& name : added)
+        order.push_back(all.spec().channelindex(name)), names.push_back(name);
+    if (!OIIO::ImageBufAlgo::channels(dst, all, int(order.size()), order, {}, names, false, nthreads))
+        return false;
+    if (options.stats)
+        *options.stats = total;
+    return true;
+}
+
+/// The image's own layers, or the image as one layer.
+bool defocusImage(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+                  OIIO::ROI roi, int nthreads)
+{
+    if (!src.deep() && options.depthChannel.empty()) {
+        std::vector<int> orphans;
+        if (!options.layer.empty() || detail::channelLayers(src.spec(), &orphans).size() > 1)
+            return defocusLayers(dst, src, lens, options, roi, nthreads);
+    }
+    const OIIO::ImageSpec inSpec = src.spec();  // src may be dst
+    if (!defocusLayer(dst, src, lens, options, roi, nthreads))
+        return false;
+    if (options.stats && !src.deep())
+        options.stats->layers = {layerRecord("", inSpec, findDepthChannel(inSpec, options.depthChannel, nullptr))};
+    return true;
+}
+
+}  // namespace
+
+bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const DefocusOptions& options,
+             OIIO::ROI roi, int nthreads)
+{
+    if (!src.initialized()) {
+        dst.errorfmt("no input image");
+        return false;
+    }
+    DefocusOptions own = options;
+    own.psf.aspect = options.psf.aspect / pixelAspectRatio(src.spec());
+    // NaN or Inf colour would turn every pixel its PSF reaches into NaN: handled once, before any layer.
+    OIIO::ImageBuf finite;
+    const int depth = src.deep() ? -1 : findDepthChannel(src.spec(), options.depthChannel, nullptr);
+    const long long nonFinite = fixNonFinite(finite, src, depth, options.nonFinite, nthreads);
+    const Lens filmWidth = lensForImage(lens, src.spec().full_width, src.spec().full_height);
+    if (!defocusImage(dst, nonFinite > 0 ? finite : src, filmWidth, own, roi, nthreads))
+        return false;
+    if (options.stats)
+        options.stats->nonFiniteSamples = nonFinite;
+    // What made the image, for the pipeline downstream (and a later lensFromHeader).
+    writeLensAttributes(dst.specmod(), lens);
+    dst.specmod().attribute("focus:psf", psfKindName(options.psf.kind));
+    dst.specmod().attribute("focus:method", defocusMethodName(options.method));
+    return true;
 }
 
 }  // namespace focus

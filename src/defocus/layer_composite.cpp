@@ -6,6 +6,7 @@
 #include "util/parallel.h"
 #include "util/private_vector.h"
 #include "defocus/sample_levels.h"
+#include "util/roi_index.h"
 
 namespace focus::detail {
 
@@ -162,14 +163,22 @@ void RunningComposite::clear(const OIIO::ROI& part) const
 
 void RunningComposite::finish(const OIIO::ROI& part) const
 {
-    const int c = job_.unpremultiplied;
-    if (c < 0)
+    const int unpremultiplied = job_.unpremultiplied, C = job_.field->channels.count();
+    if (unpremultiplied < 0 && !job_.opaque)
         return;
     for (int y = part.ybegin; y < part.yend; ++y)
         for (int x = part.xbegin; x < part.xend; ++x) {
             const float alpha = *at(job_.field->channels.alpha, x, y);
-            float* v = at(c, x, y);
-            *v = alpha > 0.0f ? *v / alpha : 0.0f;
+            if (unpremultiplied >= 0) {
+                float* v = at(unpremultiplied, x, y);
+                *v = alpha > 0.0f ? *v / alpha : 0.0f;
+            }
+            if (!job_.opaque || !(alpha > 0.0f && alpha < 1.0f) || !(*job_.opaque)[pixelIndex(job_.region, x, y)])
+                continue;
+            const float scale = 1.0f / alpha;
+            for (int c = 0; c < C; ++c)
+                if (c != unpremultiplied)
+                    *at(c, x, y) *= scale;
         }
 }
 

@@ -4,6 +4,7 @@
 // what is behind it.
 #pragma once
 #include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct LayerJob {
     OutputPixels out;
     std::vector<int> outputChannel;  ///< per fragment channel, its channel in `out` (−1: not written)
     int unpremultiplied = -1;        ///< a fragment channel written divided by the main alpha (the coc average)
+    /// Per pixel of `region` (opacity.h's opaqueSupport): 1 where every sample that can reach it is opaque, so
+    /// that finish() brings it to full coverage; nullptr: none is.
+    const std::vector<uint8_t>* opaque = nullptr;
     std::function<void(float)> progress;  ///< called from the calling thread only
     int nthreads = 0;
 };
@@ -68,7 +72,8 @@ public:
     }
     /// Zeroes every running channel over `part` of the region (before its first layer).
     void clear(const OIIO::ROI& part) const;
-    /// Divides job.unpremultiplied by the main alpha over `part` (after its last layer).
+    /// After `part`'s last layer: divides job.unpremultiplied by the main alpha, then brings each pixel that
+    /// job.opaque marks to full coverage, its premultiplied channels divided by its alpha (opacity.h).
     void finish(const OIIO::ROI& part) const;
 
 private:

@@ -13,6 +13,7 @@
 #include "defocus/layer_composite.h"
 #include "samples/sample_bands.h"
 #include "focus/samples.h"
+#include "defocus/opacity.h"
 #include "util/heap.h"
 
 namespace focus::detail {
@@ -170,6 +171,14 @@ public:
         job.unpremultiplied = channels_.coc ? channels_.colour : -1;
         job.progress = options_.progress;
         job.nthreads = nthreads_;
+        // With the in-fill, what the samples do not hold is estimated; where every sample is opaque, so is the
+        // output (opacity.h). Without it, what is unknown stays uncovered, as asked.
+        std::vector<uint8_t> opaque;
+        if (options_.inFill) {
+            const int s = options_.supersample;
+            opaque = opaqueSupport(src_, s, job.region, int(std::ceil(radii_.max_px * s)) + s, nthreads_);
+            job.opaque = &opaque;
+        }
         std::vector<float> staging;
         if (!prepareDestination(dst, outSpec_, job.region))
             return false;

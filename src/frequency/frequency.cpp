@@ -51,10 +51,11 @@ int lensSampleCount(double variance, const FrequencyOptions& options)
     return int(std::clamp(n, 1.0, double(std::max(1, options.maxLensSamples))));
 }
 
-bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOptions& options,
-                   OIIO::ROI roi, int nthreads)
+bool frequencyMaps(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& givenLens,
+                   const FrequencyOptions& options, OIIO::ROI roi, int nthreads)
 {
     OIIO::Timer timer;
+    const Lens lens = lensForImage(givenLens, src.spec().full_width, src.spec().full_height);
     const OIIO::ROI data = src.roi();
     roi = roi.defined() ? OIIO::roi_intersection(roi, data) : data;
     const OIIO::ROI local(roi.xbegin - data.xbegin, roi.xend - data.xbegin, roi.ybegin - data.ybegin,

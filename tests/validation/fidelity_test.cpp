@@ -102,3 +102,63 @@ TEST(Fidelity, DefocusOfPinholeMatchesThinLensAwayFromSilhouettes)
 }
 
 }  // namespace
+
+// samples/jumps.json: posts and balls from 0.7 m to 4 m before a wall at 14 m — depth jumps of up to 20× at every
+// silhouette, where each slab's spread coverage has to meet the next one's exactly.
+TEST(Fidelity, OpaqueInputStaysOpaqueAcrossLargeDepthJumps)
+{
+    const focus::Scene scene = focus::test::loadSample("jumps.json");
+    focus::PinholeOptions pin;
+    pin.supersample = 3;  // anti-aliased silhouettes: the edge pixels are split into near over far
+    OIIO::ImageBuf pinhole;
+    ASSERT_TRUE(focus::renderPinhole(pinhole, scene, pin)) << pinhole.geterror();
+    const int alpha = pinhole.spec().alpha_channel;
+    ASSERT_GE(alpha, 0);
+
+    // In the middle, at the wall (the posts blurred before it), and at 0.3 m through an 85 mm f/1 (CoC ≈ 180 px).
+    focus::Lens closeUp = focus::test::sceneLens(scene, 1.0, 0.3);
+    closeUp.focalLength_mm = 85;
+    const focus::Lens lenses[] = {focus::test::sceneLens(scene, 1.4, 2.5), focus::test::sceneLens(scene, 2.0, 14.0),
+                                  closeUp};
+    for (const focus::Lens& lens : lenses)
+        for (focus::DefocusMethod method : {focus::DefocusMethod::Fft, focus::DefocusMethod::Layered})
+            for (focus::PsfKind kind : {focus::PsfKind::Disc, focus::PsfKind::Lommel, focus::PsfKind::Gaussian,
+                                        focus::PsfKind::Blades, focus::PsfKind::Airy}) {
+                focus::DefocusOptions opt;
+                opt.method = method;
+                opt.psf.kind = kind;
+                focus::DefocusStats stats;
+                opt.stats = &stats;
+                OIIO::ImageBuf refocused;
+                ASSERT_TRUE(focus::defocus(refocused, pinhole, lens, opt)) << refocused.geterror();
+                const auto range = OIIO::ImageBufAlgo::computePixelStats(refocused);
+                SCOPED_TRACE(std::string(focus::psfKindName(kind)) + (method == focus::DefocusMethod::Fft ? " fft" : " layered")
+                             + " f/" + std::to_string(lens.fNumber) + " at " + std::to_string(lens.focusDistance_mm)
+                             + " mm, max CoC " + std::to_string(stats.maxCocDiameter_px) + " px");
+                EXPECT_GE(range.min[size_t(alpha)], 0.995f);
+                EXPECT_LE(range.max[size_t(alpha)], 1.0f + 1e-6f);
+            }
+
+    // Colour against the thin-lens render: the layered refocus beats eq. 22 at the silhouettes and matches it away
+    // from them, where both are exact up to the render's noise.
+    for (size_t i = 0; i < 2; ++i) {
+        focus::ThinLensOptions tl;
+        tl.samplesPerPixel = 64;
+        OIIO::ImageBuf truth, layered, flat;
+        ASSERT_TRUE(focus::renderThinLens(truth, scene, lenses[i], tl)) << truth.geterror();
+        focus::DefocusOptions opt;
+        focus::DefocusStats stats;
+        opt.stats = &stats;
+        ASSERT_TRUE(focus::defocus(layered, pinhole, lenses[i], opt)) << layered.geterror();
+        opt.method = focus::DefocusMethod::Potmesil;
+        ASSERT_TRUE(focus::defocus(flat, pinhole, lenses[i], opt)) << flat.geterror();
+        const int radius_px = int(std::ceil(stats.maxCocDiameter_px / 2)) + 1;
+        const BandedRmse e = rmseRgb(layered, truth, silhouetteBand(pinhole, pinhole.spec().channelindex("id"), radius_px));
+        const BandedRmse eq22 = rmseRgb(flat, truth, silhouetteBand(pinhole, pinhole.spec().channelindex("id"), radius_px));
+        std::cout << "[ fidelity ] jumps f/" << lenses[i].fNumber << " focus " << lenses[i].focusDistance_mm
+                  << " mm (max CoC " << stats.maxCocDiameter_px << " px): RMSE layered inside " << e.inside << ", band "
+                  << e.band << "; eq. 22 inside " << eq22.inside << ", band " << eq22.band << "\n";
+        EXPECT_LT(e.band, eq22.band);
+        EXPECT_LT(e.inside, 1.05 * eq22.inside);
+    }
+}

@@ -128,3 +128,20 @@ TEST(Lens, SceneUnits)
 }
 
 }  // namespace
+
+// Blender's sensor fit: the film back spans the width, the height, or (auto, Blender's default) the larger side.
+TEST(Lens, SensorFitSaysWhichSideTheFilmBackSpans)
+{
+    focus::Lens lens;
+    lens.sensorWidth_mm = 36.0;
+    EXPECT_DOUBLE_EQ(focus::lensForImage(lens, 1080, 1920).sensorWidth_mm, 36.0);
+    lens.sensorFit = focus::SensorFit::Auto;
+    EXPECT_DOUBLE_EQ(focus::lensForImage(lens, 1920, 1080).sensorWidth_mm, 36.0);     // landscape: the width
+    EXPECT_DOUBLE_EQ(focus::lensForImage(lens, 1080, 1920).sensorWidth_mm, 20.25);    // portrait: the height
+    EXPECT_EQ(focus::lensForImage(lens, 1080, 1920).sensorFit, focus::SensorFit::Horizontal);
+    lens.sensorFit = focus::SensorFit::Vertical;
+    EXPECT_DOUBLE_EQ(focus::lensForImage(lens, 1920, 1080).sensorWidth_mm, 64.0);
+    for (const char* name : {"horizontal", "vertical", "auto"})
+        EXPECT_STREQ(focus::sensorFitName(*focus::parseSensorFit(name)), name);
+    EXPECT_FALSE(focus::parseSensorFit("fill"));
+}

@@ -1,3 +1,4 @@
+#include "focus/camera.h"
 #include "focus/defocus.h"
 
 #include <gtest/gtest.h>
@@ -8,10 +9,12 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <random>
 #include <thread>
 
 #include "defocus_helpers.h"
+#include "test_support.h"
 #include "test_support.h"
 
 namespace {
@@ -511,10 +514,48 @@ TEST(Defocus, RefusesABadLensAndDepthsInTheWrongUnits)
 
 TEST(Defocus, DataChannelNames)
 {
-    for (const char* name : {"Z", "depth.Z", "ZBack", "id", "objectId", "object_id", "matte.ID", "CryptoObject00.R"})
+    for (const char* name : {"Z", "depth.Z", "ZBack", "id", "objectId", "object_id", "matte.ID", "CryptoObject00.R",
+                             // Blender (view layer "main"), Arnold, RenderMan, Nuke
+                             "main.IndexOB.X", "main.IndexMA.X", "main.Depth.Z", "main.Normal.X", "main.Vector.Z",
+                             "main.UV.U", "main.Position.Y", "main.Mist.Z", "N.X", "P.Y", "Pref.Z", "motionvector.R",
+                             "crypto_object00.A", "Nn.x", "dPdtime.y", "st.s", "cpuTime", "forward.u", "backward.v",
+                             "uv.v", "Normal", "P"})
         EXPECT_TRUE(focus::isDataChannel(name)) << name;
-    for (const char* name : {"R", "G", "B", "A", "diffuse.R", "Y", "rgba.A"})
+    for (const char* name : {"R", "G", "B", "A", "diffuse.R", "Y", "rgba.A", "main.Combined.R", "main.Combined.A",
+                             "main.DiffCol.G", "specular.B", "mask.A", "emission.R", "AR", "main.Shadow.R"})
         EXPECT_FALSE(focus::isDataChannel(name)) << name;
+}
+
+TEST(Defocus, DataPassesKeepTheirValuesAcrossADepthEdge)
+{
+    // A near object (id 1, normal +x) before a far one (id 2, normal +y), split at x = 16: every method's output
+    // holds only the ids and normals the input has, never a blend.
+    OIIO::ImageBuf image = focus::test::makeImage(32, 16, {"R", "G", "B", "A", "Z", "IndexOB.X", "Normal.X", "Normal.Y"});
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const bool near = x < 16;
+            const float pixel[8] = {near ? 0.9f : 0.1f, 0.5f, 0.2f, 1.0f, near ? 1.0f : 8.0f, near ? 1.0f : 2.0f,
+                                    near ? 1.0f : 0.0f, near ? 0.0f : 1.0f};
+            image.setpixel(x, y, pixel, 8);
+        }
+    focus::Lens lens;
+    lens.focalLength_mm = 50, lens.fNumber = 1.4, lens.focusDistance_mm = 3000, lens.sensorWidth_mm = 36;
+    for (focus::DefocusMethod method :
+         {focus::DefocusMethod::Fft, focus::DefocusMethod::Layered, focus::DefocusMethod::Potmesil}) {
+        focus::DefocusOptions options;
+        options.method = method;
+        OIIO::ImageBuf out;
+        ASSERT_TRUE(focus::defocus(out, image, lens, options)) << out.geterror();
+        const int id = out.spec().channelindex("IndexOB.X"), nx = out.spec().channelindex("Normal.X");
+        ASSERT_GE(id, 0);
+        ASSERT_GE(nx, 0);
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 32; ++x) {
+                const float v = out.getchannel(x, y, 0, id), n = out.getchannel(x, y, 0, nx);
+                EXPECT_TRUE(v == 1.0f || v == 2.0f) << x << "," << y << ": id " << v;
+                EXPECT_TRUE(n == 0.0f || n == 1.0f) << x << "," << y << ": normal " << n;
+            }
+    }
 }
 
 TEST(Defocus, ProgressRunsFromZeroToOneOnTheCallingThread)
@@ -548,6 +589,111 @@ TEST(Defocus, StatsDescribeTheRun)
     EXPECT_LE(stats.maxNeighbourDifference, options.bank.maxNeighbourDifference);
     EXPECT_EQ(stats.samples, 60 * 44);
     EXPECT_GT(stats.bankBytes, 0u);
+}
+
+}  // namespace
+
+namespace {
+
+// The library, not only the command line, keeps NaN/Inf colour from spreading and draws round bokeh on
+// non-square pixels.
+TEST(Defocus, TheLibraryContainsNonFiniteColour)
+{
+    OIIO::ImageBuf image = focus::test::makeImage(32, 32, {"R", "G", "B", "A", "Z"});
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const float pixel[5] = {0.5f, 0.5f, 0.5f, 1.0f, 4.0f};
+            image.setpixel(x, y, pixel, 5);
+        }
+    const float bad[5] = {std::numeric_limits<float>::quiet_NaN(), 0.5f, 0.5f, 1.0f, 4.0f};
+    image.setpixel(16, 16, bad, 5);
+    focus::Lens lens;
+    lens.focalLength_mm = 50, lens.fNumber = 1.4, lens.focusDistance_mm = 1000, lens.sensorWidth_mm = 36;
+    for (focus::NonFinitePolicy policy : {focus::NonFinitePolicy::Drop, focus::NonFinitePolicy::Clamp})
+        for (focus::DefocusMethod method : {focus::DefocusMethod::Fft, focus::DefocusMethod::Potmesil}) {
+            focus::DefocusOptions options;
+            options.method = method;
+            options.nonFinite = policy;
+            focus::DefocusStats stats;
+            options.stats = &stats;
+            OIIO::ImageBuf out;
+            ASSERT_TRUE(focus::defocus(out, image, lens, options)) << out.geterror();
+            const auto pixelStats = OIIO::ImageBufAlgo::computePixelStats(out);
+            for (int c = 0; c < 4; ++c)  // R, G, B, A (a dropped sample's Z is passed through as NaN)
+                EXPECT_EQ(pixelStats.nancount[size_t(c)] + pixelStats.infcount[size_t(c)], 0u) << "channel " << c;
+            EXPECT_EQ(stats.nonFiniteSamples, 1);
+        }
+}
+
+TEST(Defocus, TheLibraryTakesThePixelAspectFromTheHeader)
+{
+    OIIO::ImageBuf square = makeScene(24, 16, randomColours(5), constantDepth(0.6));
+    OIIO::ImageBuf anamorphic = square;
+    anamorphic.specmod().attribute("PixelAspectRatio", 2.0f);
+    focus::Lens lens;  // a CoC of about 7 px
+    lens.focalLength_mm = 50, lens.fNumber = 1, lens.focusDistance_mm = 200, lens.sensorWidth_mm = 36;
+    focus::DefocusOptions options = optionsFor(focus::PsfKind::Disc);
+    OIIO::ImageBuf fromHeader, byHand;
+    ASSERT_TRUE(focus::defocus(fromHeader, anamorphic, lens, options)) << fromHeader.geterror();
+    options.psf.aspect = 0.5;
+    ASSERT_TRUE(focus::defocus(byHand, square, lens, options)) << byHand.geterror();
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(fromHeader, byHand, 0.0f, 0.0f).maxerror, 0.0);
+    OIIO::ImageBuf round;
+    options.psf.aspect = 1.0;
+    ASSERT_TRUE(focus::defocus(round, square, lens, options)) << round.geterror();
+    EXPECT_GT(OIIO::ImageBufAlgo::compare(fromHeader, round, 0.0f, 0.0f).maxerror, 1e-3);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Defocus, TheOutputsHeaderHoldsTheLensThatMadeIt)
+{
+    focus::Lens lens;
+    lens.focalLength_mm = 85, lens.fNumber = 2.8, lens.focusDistance_mm = 3500, lens.sensorWidth_mm = 24.9;
+    lens.sceneUnits = focus::LengthUnit::Centimetre, lens.cocModel = focus::CocModel::Potmesil;
+    focus::DefocusOptions options = optionsFor(focus::PsfKind::Blades);
+    OIIO::ImageBuf out;
+    ASSERT_TRUE(focus::defocus(out, makeScene(16, 12, randomColours(3), constantDepth(300.0)), lens, options))
+        << out.geterror();
+    EXPECT_FLOAT_EQ(out.spec().get_float_attribute("focalLength"), 85.0f);
+    EXPECT_FLOAT_EQ(out.spec().get_float_attribute("FNumber"), 2.8f);
+    EXPECT_FLOAT_EQ(out.spec().get_float_attribute("focus"), 3.5f);  // OpenEXR's focus is in metres
+    EXPECT_EQ(out.spec().get_string_attribute("focus:psf"), "blades");
+    EXPECT_EQ(out.spec().get_string_attribute("focus:method"), "potmesil");
+    focus::Lens back;
+    std::string why;
+    ASSERT_TRUE(focus::lensFromHeader(out.spec(), back, &why)) << why;
+    EXPECT_NEAR(back.focalLength_mm, 85.0, 1e-4);
+    EXPECT_NEAR(back.fNumber, 2.8, 1e-6);
+    EXPECT_NEAR(back.focusDistance_mm, 3500.0, 1e-3);
+    EXPECT_NEAR(back.sensorWidth_mm, 24.9, 1e-5);
+    EXPECT_EQ(back.sceneUnits, focus::LengthUnit::Centimetre);
+    EXPECT_EQ(back.cocModel, focus::CocModel::Potmesil);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Defocus, APortraitFrameWithAutoFitHasItsFilmBackAlongTheHeight)
+{
+    const OIIO::ImageBuf portrait = makeScene(12, 20, randomColours(8), constantDepth(0.5));
+    focus::Lens fit;
+    fit.focalLength_mm = 50, fit.fNumber = 1.4, fit.focusDistance_mm = 2000, fit.sensorWidth_mm = 36;
+    fit.sensorFit = focus::SensorFit::Auto;
+    focus::Lens byHand = fit;
+    byHand.sensorFit = focus::SensorFit::Horizontal;
+    byHand.sensorWidth_mm = 36.0 * 12 / 20;
+    OIIO::ImageBuf a, b, wrong;
+    ASSERT_TRUE(focus::defocus(a, portrait, fit, optionsFor(focus::PsfKind::Disc))) << a.geterror();
+    ASSERT_TRUE(focus::defocus(b, portrait, byHand, optionsFor(focus::PsfKind::Disc))) << b.geterror();
+    fit.sensorFit = focus::SensorFit::Horizontal;
+    ASSERT_TRUE(focus::defocus(wrong, portrait, fit, optionsFor(focus::PsfKind::Disc))) << wrong.geterror();
+    const auto pixels = [](const OIIO::ImageBuf& x) { return OIIO::ImageBufAlgo::channels(x, 4, {0, 1, 2, 3}); };
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(pixels(a), pixels(b), 0.0f, 0.0f).maxerror, 0.0);
+    EXPECT_GT(OIIO::ImageBufAlgo::compare(pixels(a), pixels(wrong), 0.0f, 0.0f).maxerror, 1e-3);
 }
 
 }  // namespace
