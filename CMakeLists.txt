@@ -102,3 +102,10 @@ if(FOCUS_BUILD_BENCH)
     message(STATUS "Google Benchmark not found: the benchmarks are not built")
   endif()
 endif()
+
+# The install tree and its CMake and pkg-config packages (cmake/FocusInstall.cmake).
+include(FocusInstall)
+if(FOCUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/install)
+endif()

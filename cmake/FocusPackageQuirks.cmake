@@ -1,14 +1,15 @@
 # Mends for packaging quirks, each applied only when its symptom is found (see the Debian notes in docs/).
 
 # OpenColorIO: some distributions (Debian 12) install its config in <prefix>/share/cmake, outside CMake's default
-# search, so look there when the default search fails.
-macro(focus_find_opencolorio version)
+# search, so look there when the default search fails. `finder` (find_package or find_dependency) makes that
+# second search, with the arguments after it (REQUIRED).
+macro(focus_find_opencolorio version finder)
   find_package(OpenColorIO ${version} CONFIG QUIET)
   if(NOT OpenColorIO_FOUND)
     foreach(_prefix ${CMAKE_PREFIX_PATH} ${CMAKE_SYSTEM_PREFIX_PATH})
       list(APPEND _focus_ocio_hints ${_prefix}/share/cmake)
     endforeach()
-    find_package(OpenColorIO ${version} CONFIG REQUIRED HINTS ${_focus_ocio_hints})
+    cmake_language(CALL ${finder} OpenColorIO ${version} CONFIG ${ARGN} HINTS ${_focus_ocio_hints})
     message(STATUS "OpenColorIO's config found in ${OpenColorIO_DIR}")
   endif()
 endmacro()

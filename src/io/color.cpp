@@ -163,11 +163,12 @@ std::string libraryDir()
 }
 
 /// Where the shipped config lies relative to the library, so that a build tree or an install tree works wherever
-/// it is moved: <prefix>/lib/../share/focus/configs once installed, <build>/share/focus/configs in the build tree.
+/// it is moved: <libdir>/FOCUS_DATADIR_FROM_LIBDIR/focus/configs once installed (the build sets it: "../share"
+/// from <prefix>/lib, "../../share" from <prefix>/lib/<multiarch>), <build>/share/focus/configs in the build tree.
 std::vector<std::string> bundledConfigCandidates()
 {
     const std::string dir = libraryDir();
-    return {dir + "/../share/focus/configs/focus.ocio", dir + "/share/focus/configs/focus.ocio"};
+    return {dir + "/" FOCUS_DATADIR_FROM_LIBDIR "/focus/configs/focus.ocio", dir + "/share/focus/configs/focus.ocio"};
 }
 
 }  // namespace
