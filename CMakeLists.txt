@@ -107,5 +107,13 @@ endif()
 include(FocusInstall)
 if(FOCUS_BUILD_TESTS)
   enable_testing()
+endif()
+# The Python package focus (python/, with its tests in tests/python/), built wherever pybind11 and Python 3's
+# headers are found.
+option(FOCUS_BUILD_PYTHON "Build the Python module (skipped when pybind11 or Python's headers are not found)" ON)
+if(FOCUS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(FOCUS_BUILD_TESTS)
   add_subdirectory(tests/install)
 endif()

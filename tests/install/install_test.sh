@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ctest "install": `cmake --install` into a scratch prefix, the prefix moved, then used as a consumer would: the
 # moved focustool (its libraries and colour config found beside it), a CMake project with
-# find_package(focus CONFIG REQUIRED), and a program built from pkg-config's flags.
-# Usage: install_test.sh BUILD_DIR SCRATCH_DIR CXX_COMPILER [COMPILER_LAUNCHER]
+# find_package(focus CONFIG REQUIRED), a program built from pkg-config's flags, and the Python package.
+# Usage: install_test.sh BUILD_DIR SCRATCH_DIR CXX_COMPILER [COMPILER_LAUNCHER]; FOCUS_PYTHON: the interpreter
+# the Python package is built for.
 set -euo pipefail
 build=$1 scratch=$2 cxx=$3 launcher=${4:-}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -49,4 +50,19 @@ config = os.path.realpath(printed["config"])
 expected = os.path.realpath(os.path.join(prefix, "share/focus/configs/focus.ocio"))
 assert config == expected, f"the library found its config at {config!r}, not {expected!r}"
 PY
+# The Python package, where the build made one, run by the interpreter it is built for ($FOCUS_PYTHON): it loads
+# the moved libraries.
+package=$(find "$prefix" -path '*/focus/__init__.py')
+if [ -n "$package" ] && [ -n "${FOCUS_PYTHON:-}" ]; then
+  PYTHONPATH=$(dirname "$(dirname "$package")") "$FOCUS_PYTHON" - "$libdir" "$scratch/lensinfo.json" <<'PY'
+import json, os, sys
+import focus
+libdir, lensinfo = sys.argv[1:]
+loaded = {line.split()[-1] for line in open("/proc/self/maps") if "libfocus" in line}
+expected = {os.path.realpath(os.path.join(libdir, name)) for name in ("libfocus.so", "libfocus_cli.so")}
+assert {os.path.realpath(path) for path in loaded} == expected, f"the module loaded {loaded}, not {expected}"
+lens = focus.Lens(focal=55, fstop=2.8, focus=550, units="mm")
+assert focus.lensinfo(lens) == json.load(open(lensinfo)), "the installed module's lensinfo differs from focustool's"
+PY
+fi
 echo "install test: the moved tree at $prefix works"
