@@ -109,9 +109,9 @@ if(FOCUS_BUILD_TESTS)
   enable_testing()
 endif()
 # The Python package focus (python/, with its tests in tests/python/), built wherever pybind11 and Python 3's
-# headers are found.
+# headers are found; not in a sanitized build, whose instrumented module an uninstrumented Python cannot load.
 option(FOCUS_BUILD_PYTHON "Build the Python module (skipped when pybind11 or Python's headers are not found)" ON)
-if(FOCUS_BUILD_PYTHON)
+if(FOCUS_BUILD_PYTHON AND NOT (FOCUS_SANITIZE OR FOCUS_FUZZ))
   add_subdirectory(python)
 endif()
 if(FOCUS_BUILD_TESTS)

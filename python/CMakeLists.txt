@@ -1,4 +1,4 @@
-# The Python package focus: focus/__init__.py and the pybind11 extension focus._focus (module.cpp),
+# The Python package focus: focus/__init__.py, focus/farm.py and the pybind11 extension focus._focus (module.cpp),
 # laid out in <build>/python/focus as it is installed, under the prefix's Python site folder. Built for the Python
 # whose site packages hold OpenImageIO's module (Debian's python3-openimageio: /usr/bin/python3, the default
 # where it exists; -DPython_EXECUTABLE=… chooses another).
@@ -14,20 +14,25 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-# The built-in commands, which each call runs (module.cpp): focustool's plugins/ sources.
-add_library(focus_python_commands OBJECT ${FOCUS_PLUGIN_SOURCES})
-target_link_libraries(focus_python_commands PRIVATE focus_cli nlohmann_json::nlohmann_json)
-target_compile_options(focus_python_commands PRIVATE ${FOCUS_WARNINGS})
-target_precompile_headers(focus_python_commands PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string>
-                          <vector>)
-
 set(FOCUS_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/focus)
 pybind11_add_module(focus_python MODULE NO_EXTRAS module.cpp)
-target_link_libraries(focus_python PRIVATE focus_python_commands focus_cli)
+target_link_libraries(focus_python PRIVATE focus_cli)
+# The built-in commands each call runs (module.cpp): the plugins/ sources compiled in, where focus_cli does not
+# hold them (FOCUS_PLUGIN_SOURCES lists them for focustool then).
+if(FOCUS_PLUGIN_SOURCES)
+  add_library(focus_python_commands OBJECT ${FOCUS_PLUGIN_SOURCES})
+  target_link_libraries(focus_python_commands PRIVATE focus_cli nlohmann_json::nlohmann_json)
+  target_compile_options(focus_python_commands PRIVATE ${FOCUS_WARNINGS})
+  target_precompile_headers(focus_python_commands PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string>
+                            <vector>)
+  target_link_libraries(focus_python PRIVATE focus_python_commands)
+endif()
 target_compile_options(focus_python PRIVATE ${FOCUS_WARNINGS})
 target_compile_definitions(focus_python PRIVATE FOCUS_VERSION="${PROJECT_VERSION}")
 set_target_properties(focus_python PROPERTIES OUTPUT_NAME _focus LIBRARY_OUTPUT_DIRECTORY ${FOCUS_PYTHON_PACKAGE_DIR})
-configure_file(focus/__init__.py ${FOCUS_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
+foreach(source __init__.py farm.py)
+  configure_file(focus/${source} ${FOCUS_PYTHON_PACKAGE_DIR}/${source} COPYONLY)
+endforeach()
 
 # Installed as the interpreter lays out its own site folder below its prefix (lib/python3/dist-packages on Debian).
 execute_process(COMMAND ${Python_EXECUTABLE} -c "import sys; print(sys.prefix)"
@@ -38,7 +43,13 @@ set(FOCUS_PYTHON_INSTALL_DIR ${_focus_python_site} CACHE PATH
 set(_focus_python_full_dir ${CMAKE_INSTALL_PREFIX}/${FOCUS_PYTHON_INSTALL_DIR}/focus)
 focus_install_rpath(focus_python ${_focus_python_full_dir})
 install(TARGETS focus_python LIBRARY DESTINATION ${FOCUS_PYTHON_INSTALL_DIR}/focus)
-install(FILES focus/__init__.py DESTINATION ${FOCUS_PYTHON_INSTALL_DIR}/focus)
+install(FILES focus/__init__.py focus/farm.py DESTINATION ${FOCUS_PYTHON_INSTALL_DIR}/focus)
+
+# bin/focustool-farm: python3 -m focus.farm, finding the package relative to itself.
+file(RELATIVE_PATH FOCUS_PYTHON_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${FOCUS_PYTHON_INSTALL_DIR})
+configure_file(focustool-farm.in ${CMAKE_CURRENT_BINARY_DIR}/focustool-farm @ONLY)
+install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/focustool-farm DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The install test runs the installed package with it.
 set(FOCUS_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)

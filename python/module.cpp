@@ -9,6 +9,9 @@
 
 #include "focus/cli/command.h"
 #include "focus/units.h"
+#if __has_include("focus/cli/run.h")  // focustool's command line as a call: focus.run
+#include "focus/cli/run.h"
+#endif
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/strutil.h>
@@ -293,6 +296,25 @@ void writeImage(py::handle image, const std::string& path, const py::kwargs& kwa
     runOnImage("write", "-o", image, py::none(), kwargs, {path}, /*returnsImage=*/false);
 }
 
+#if __has_include("focus/cli/run.h")
+/// focus.run(args, out=None, err=None): the focustool command line `args` (without the program's name) in this
+/// process, the GIL released; what it prints written to `out` and `err` (default sys.stdout, sys.stderr) once it
+/// returns. focustool's exit status: 0 done, 1 a command failed, 2 the command line does not parse.
+int runCommandLine(const std::vector<std::string>& args, py::object out, py::object err)
+{
+    std::ostringstream outText, errText;
+    int status = 0;
+    {
+        py::gil_scoped_release release;
+        status = focus::runCommandLine(args, outText, errText);
+    }
+    const py::module_ sys = py::module_::import("sys");
+    (out.is_none() ? sys.attr("stdout") : out).attr("write")(outText.str());
+    (err.is_none() ? sys.attr("stderr") : err).attr("write")(errText.str());
+    return status;
+}
+#endif
+
 }  // namespace
 
 PYBIND11_MODULE(_focus, m)
@@ -334,6 +356,11 @@ PYBIND11_MODULE(_focus, m)
     m.def("write", &writeImage, py::arg("image"), py::arg("path"),
           "Writes an image atomically, encoded for its file type, as focustool -o; keywords: -o's modifiers "
           "(type, colorspace), threads, colorconfig, channels (NumPy)");
+#if __has_include("focus/cli/run.h")
+    m.def("run", &runCommandLine, py::arg("args"), py::arg("out") = py::none(), py::arg("err") = py::none(),
+          "Runs a focustool command line (the arguments after the program's name) in this process; returns its "
+          "exit status, writing what it prints to out and err (default sys.stdout, sys.stderr)");
+#endif
     for (const char* name : {"defocus", "refocus", "freqmap"})
         m.def(
             name,

@@ -64,5 +64,6 @@ assert {os.path.realpath(path) for path in loaded} == expected, f"the module loa
 lens = focus.Lens(focal=55, fstop=2.8, focus=550, units="mm")
 assert focus.lensinfo(lens) == json.load(open(lensinfo)), "the installed module's lensinfo differs from focustool's"
 PY
+  "$prefix/bin/focustool-farm" --help > /dev/null || fail "the moved focustool-farm does not run"
 fi
 echo "install test: the moved tree at $prefix works"
