@@ -88,6 +88,10 @@ def test_refocus_and_freqmap_as_the_command_line(tmp_path, deep_exr, run_focusto
     assert (tmp_path / "refocus_py.exr").read_bytes() == (tmp_path / "refocus_cli.exr").read_bytes()
     maps = focus.freqmap(image, lens, grid=8)
     assert list(maps.spec().channelnames) == ["bandwidth", "density", "lensvariance", "lenssamples"]
+    focus.write(maps, str(tmp_path / "maps_py.exr"), type="float")
+    run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--freqmap:grid=8", "-o:type=float",
+                  tmp_path / "maps_cli.exr")
+    assert (tmp_path / "maps_py.exr").read_bytes() == (tmp_path / "maps_cli.exr").read_bytes()
 
 
 def test_header_lens_when_none_is_given(tmp_path, deep_exr, run_focustool):
