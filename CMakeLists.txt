@@ -59,25 +59,25 @@ target_link_libraries(focus PRIVATE focus_vdb $<LINK_ONLY:OpenVDB::openvdb>)
 # build tree, <prefix>/share/focus/configs (beside lib/) once installed.
 configure_file(${PROJECT_SOURCE_DIR}/configs/focus.ocio ${CMAKE_BINARY_DIR}/share/focus/configs/focus.ocio COPYONLY)
 
-# The command interface, focus::cli: Session, Modifiers, the registry and the plugin loader, and the helpers the
-# demonstration commands draw with. Shared, so focustool and every run-time plugin see one registry.
-file(GLOB FOCUS_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+# The command interface, focus::cli: Session, Modifiers, the registry, the plugin loader, the command line
+# (focus::runCommandLine) and every built-in command, one plugins/<command>/ folder each, registered when the
+# library loads. Shared, so focustool, a host calling runCommandLine and every run-time plugin see one registry
+# and the built-ins' static registrars are never dropped by the linker.
+file(GLOB FOCUS_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp ${PROJECT_SOURCE_DIR}/plugins/*/*.cpp)
 add_library(focus_cli SHARED ${FOCUS_CLI_SOURCES})
 add_library(focus::cli ALIAS focus_cli)
-target_link_libraries(focus_cli PUBLIC focus PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(focus_cli PUBLIC focus PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_include_directories(focus_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the header-only io/srgb.h
 target_compile_options(focus_cli PRIVATE ${FOCUS_WARNINGS})
+target_compile_definitions(focus_cli PRIVATE PROJECT_VERSION_STRING="${PROJECT_VERSION}")
+target_precompile_headers(focus_cli PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string> <vector>)
 
-# The tool: tools/focustool/ (main, the process's heap tuning) and every plugins/<command>/ folder, each of
-# which registers its command at start-up.
+# The tool: tools/focustool/ (main: signals, the process's heap tuning, plugin loading).
 add_library(focus_tuned_heap OBJECT ${PROJECT_SOURCE_DIR}/tools/focustool/tuned_heap.cpp)
 target_include_directories(focus_tuned_heap INTERFACE ${PROJECT_SOURCE_DIR}/tools/focustool)
-file(GLOB FOCUS_PLUGIN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/plugins/*/*.cpp)
-add_executable(focustool ${PROJECT_SOURCE_DIR}/tools/focustool/main.cpp ${FOCUS_PLUGIN_SOURCES})
-target_link_libraries(focustool PRIVATE focus_cli focus_tuned_heap nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+add_executable(focustool ${PROJECT_SOURCE_DIR}/tools/focustool/main.cpp)
+target_link_libraries(focustool PRIVATE focus_cli focus_tuned_heap)
 target_compile_options(focustool PRIVATE ${FOCUS_WARNINGS})
-target_compile_definitions(focustool PRIVATE PROJECT_VERSION_STRING="${PROJECT_VERSION}")
-target_precompile_headers(focustool PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string> <vector>)
 
 if(FOCUS_FUZZ)
   # The readers' harness; .ci/sanitize runs it for a minute, fuzz/read_fuzzer.cpp says how to run it longer.

@@ -15,14 +15,6 @@ using focus::Modifiers;
 using focus::Session;
 using Args = std::vector<std::string>;
 
-/// The scene of the latest --scene. Only --render reads it and focustool runs one command line per process,
-/// so it lives in this module rather than in the Session every command shares.
-std::shared_ptr<const focus::Scene>& currentScene()
-{
-    static std::shared_ptr<const focus::Scene> scene;
-    return scene;
-}
-
 bool loadSceneFile(Session& s, const Modifiers&, const Args& args)
 {
     auto scene = std::make_shared<focus::Scene>();
@@ -31,7 +23,7 @@ bool loadSceneFile(Session& s, const Modifiers&, const Args& args)
         return s.fail("--scene: " + why);
     s.info(OIIO::Strutil::fmt::format("scene {}: {} shapes, {} lights, units {}", args.at(0), scene->shapes.size(),
                                       scene->lights.size(), focus::lengthUnitName(scene->units)));
-    currentScene() = std::move(scene);
+    s.scene = std::move(scene);
     return true;
 }
 
@@ -94,7 +86,7 @@ bool renderMode(Session& s, const Modifiers& m, const focus::Scene& scene, const
 
 bool renderScene(Session& s, const Modifiers& m, const Args&)
 {
-    const std::shared_ptr<const focus::Scene> scene = currentScene();
+    const std::shared_ptr<const focus::Scene> scene = s.scene;
     if (!scene)
         return s.fail("--render needs a --scene FILE before it");
     const std::string mode = m.get("mode", "pinhole");

@@ -20,6 +20,8 @@
 
 namespace focus {
 
+struct Scene;
+
 /// The `:key=value:key=value` part of `--cmd:key=value:key=value`.
 class Modifiers {
 public:
@@ -58,6 +60,7 @@ public:
     Lens lens;
     bool lensGiven = false;
     std::optional<VolumeCamera> camera;        ///< --camera's pose and film, for the commands that render
+    std::shared_ptr<const Scene> scene;        ///< --scene's, for the --render commands after it
     std::shared_ptr<const ColorConfig> color;  ///< loaded lazily by colorConfig()
     std::string colorConfigPath;               ///< --colorconfig; empty = $OCIO or the shipped config
     std::string inputColorSpace;               ///< --iscolorspace: for the next input, then cleared
