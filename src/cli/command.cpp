@@ -17,20 +17,32 @@ namespace focus {
 Modifiers Modifiers::parse(const std::string& argument, std::string* command)
 {
     Modifiers m;
+    parse(argument, command, m, nullptr);
+    return m;
+}
+
+bool Modifiers::parse(const std::string& argument, std::string* command, Modifiers& modifiers, std::string* error)
+{
     std::vector<std::string> parts = OIIO::Strutil::splits(argument, ":");
     if (command)
         *command = parts.empty() ? argument : parts[0];
+    modifiers.values_.clear();
     for (size_t i = 1; i < parts.size(); ++i) {
         const std::string& p = parts[i];
         if (p.empty())
             continue;
         const size_t eq = p.find('=');
-        if (eq == std::string::npos)
-            m.values_[p] = "1";
-        else
-            m.values_[p.substr(0, eq)] = p.substr(eq + 1);
+        const std::string key = p.substr(0, eq);
+        const std::string value = eq == std::string::npos ? "1" : p.substr(eq + 1);
+        const auto [it, added] = modifiers.values_.emplace(key, value);
+        if (!added) {
+            if (error)
+                *error = "modifier " + key + " is given twice (" + key + "=" + it->second + ", " + key + "=" + value
+                         + ")";
+            return false;
+        }
     }
-    return m;
+    return true;
 }
 
 std::string Modifiers::get(const std::string& key, const std::string& fallback) const

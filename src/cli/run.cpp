@@ -1,6 +1,7 @@
-// The focustool command line: oiiotool's syntax parsed by OIIO's ArgParse, each command found in the registry
-// and run on one Session. Exit status: 0 done, 1 a command failed (bad input, bad value), 2 the command line
-// does not parse. Every failure is one line naming the file and the problem.
+// The focustool command line: oiiotool's syntax, parsed whole by OIIO's ArgParse into the commands it names
+// (each with its modifiers and arguments) and the global options, checked, and only then run, in order, on one
+// Session. So a line that does not parse, or names an unknown or repeated modifier, does no work and writes no
+// file. Exit status: 0 done, 1 a command failed (bad input, bad value), 2 the command line does not parse.
 #include "focus/cli/run.h"
 #include "focus/cli/command.h"
 
@@ -10,12 +11,43 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <iostream>
 #include <new>
-#include <ostream>
+#include <optional>
 
 namespace focus {
 
 namespace {
+
+/// Options that apply to the whole command line wherever they stand on it.
+struct GlobalOptions {
+    int verbosity = 1;                   ///< -q 0, -v 2
+    bool stats = false;                  ///< --stats
+    std::optional<std::string> threads;  ///< --threads N, as given
+    std::optional<std::string> maxmem;   ///< --maxmem SIZE, as given
+};
+
+/// One command of the line as given, not yet run.
+struct Invocation {
+    const Command* command = nullptr;
+    std::string word;  ///< "--defocus:psf=disc"; "-i" for a bare input
+    std::vector<std::string> args;
+};
+
+struct CommandLine {
+    GlobalOptions options;
+    std::vector<Invocation> invocations;
+    bool help = false;
+    bool version = false;
+};
+
+/// What the line's global options set on every Session it runs.
+struct SessionSettings {
+    int verbosity = 1;
+    bool stats = false;
+    int nthreads = 0;
+    uint64_t maxMemory_bytes = 0;
+};
 
 std::string helpWithModifiers(const Command& c)
 {
@@ -35,10 +67,17 @@ std::string argParseFormat(const Command& c)
     return format;
 }
 
-/// Rejects modifiers a command does not declare, so a typo never silently does nothing.
-bool checkModifiers(const Command& c, const Modifiers& m, Session& session)
+/// The invocation's modifiers; false with *error when one is not declared by its command (so a typo never
+/// silently does nothing) or is given twice.
+bool modifiersOf(const Invocation& invocation, Modifiers& modifiers, std::string* error)
 {
-    for (const auto& [key, value] : m.values()) {
+    const Command& c = *invocation.command;
+    std::string why;
+    if (!Modifiers::parse(invocation.word, nullptr, modifiers, &why)) {
+        *error = c.name + ": " + why;
+        return false;
+    }
+    for (const auto& [key, value] : modifiers.values()) {
         bool known = false;
         for (const auto& declared : c.modifiers)
             known = known || declared.first == key;
@@ -46,23 +85,13 @@ bool checkModifiers(const Command& c, const Modifiers& m, Session& session)
             std::vector<std::string> names;
             for (const auto& declared : c.modifiers)
                 names.push_back(declared.first);
-            return session.fail(c.name + ": unknown modifier '" + key + "'"
-                                + (names.empty() ? std::string(" (it takes none)")
-                                                 : " (known: " + OIIO::Strutil::join(names, ", ") + ")"));
+            *error = c.name + ": unknown modifier '" + key + "'"
+                     + (names.empty() ? std::string(" (it takes none)")
+                                      : " (known: " + OIIO::Strutil::join(names, ", ") + ")");
+            return false;
         }
     }
     return true;
-}
-
-void invoke(const Command& c, OIIO::cspan<const char*> argv, Session& session, OIIO::ArgParse& ap)
-{
-    if (!session.error().empty())
-        return;
-    std::string name;
-    const Modifiers mods = Modifiers::parse(argv[0], &name);
-    std::vector<std::string> args(argv.begin() + 1, argv.end());
-    if (!checkModifiers(c, mods, session) || !c.run(session, mods, args))
-        ap.abort();
 }
 
 /// "8G", "512M", "64K" (binary units) or plain bytes; false when `text` is not a size of at least a byte.
@@ -82,76 +111,158 @@ bool parseMemorySize(const std::string& text, uint64_t& bytes)
     return true;
 }
 
+/// A thread count: a whole number from 0 (all cores) to kMostThreads, digits only.
+constexpr int kMostThreads = 1024;
+
+bool parseThreadCount(const std::string& text, int& threads)
+{
+    if (text.empty() || text.size() > 4 || text.find_first_not_of("0123456789") != std::string::npos)
+        return false;
+    threads = std::stoi(text);
+    return threads <= kMostThreads;
+}
+
+/// settings ← options; false with *error naming the option and its value when one is not what it takes.
+bool settingsOf(const GlobalOptions& options, SessionSettings& settings, std::string* error)
+{
+    settings.verbosity = options.verbosity;
+    settings.stats = options.stats;
+    if (options.threads && !parseThreadCount(*options.threads, settings.nthreads)) {
+        *error = "--threads " + *options.threads + " is not a number of threads (0 = all cores, at most "
+                 + std::to_string(kMostThreads) + ")";
+        return false;
+    }
+    if (options.maxmem && !parseMemorySize(*options.maxmem, settings.maxMemory_bytes)) {
+        *error = "--maxmem " + *options.maxmem + " is not a size such as 8G, 512M or 1000000";
+        return false;
+    }
+    return true;
+}
+
+/// ArgParse for focustool's line, its actions recording into `line`: the commands of `registry` and the
+/// global options. `help` and `version` stop the parse, as they stop the tool.
+void declareArguments(OIIO::ArgParse& ap, const CommandRegistry& registry, CommandLine& line, std::string& repeated)
+{
+    ap.intro("focustool -- a real camera's depth of field for rendered images\n"
+             "Inputs push images on a stack; commands act on the top; -o writes it.")
+        .usage("focustool [options] [INPUT] [--command[:key=value...] ARGS...] ... -o OUTPUT")
+        .add_help(false)
+        .exit_on_error(false);
+    ap.arg("--help").help("Print help message").action([&](OIIO::cspan<const char*>) {
+        line.help = true;
+        ap.abort();
+    });
+    ap.arg("--version").help("Print version and exit").action([&](OIIO::cspan<const char*>) {
+        line.version = true;
+        ap.abort();
+    });
+    const Command* read = registry.find("-i");
+    ap.arg("filename").hidden().action([&line, read](OIIO::cspan<const char*> a) {
+        line.invocations.push_back({read, "-i", {a[0]}});
+    });
+    GlobalOptions& o = line.options;
+    ap.arg("-v").help("Verbose: print what each command does").action([&o](OIIO::cspan<const char*>) { o.verbosity = 2; });
+    ap.arg("-q").help("Quiet: only errors").action([&o](OIIO::cspan<const char*>) { o.verbosity = 0; });
+    ap.arg("--stats")
+        .help("Print one JSON object per command that measures its work (--refocus: image_samples, lens_rays, "
+              "seconds) on stdout")
+        .action([&o](OIIO::cspan<const char*>) { o.stats = true; });
+    auto once = [&repeated](std::optional<std::string>& value) {
+        return [&value, &repeated](OIIO::cspan<const char*> a) {
+            if (value && repeated.empty())
+                repeated = std::string(a[0]) + " is given twice (" + *value + ", " + a[1] + ")";
+            value = a[1];
+        };
+    };
+    ap.arg("--threads %s:N").help("Threads to use (0 = all cores)").action(once(o.threads));
+    ap.arg("--maxmem %s:SIZE")
+        .help("Refuse inputs whose reading needs more memory than SIZE (e.g. 8G, 512M; default: half the "
+              "physical memory)")
+        .action(once(o.maxmem));
+    for (const Command& c : registry.commands())
+        ap.arg(argParseFormat(c).c_str())
+            .help(helpWithModifiers(c))
+            .action([&line, &c](OIIO::cspan<const char*> a) {
+                line.invocations.push_back({&c, a[0], std::vector<std::string>(a.begin() + 1, a.end())});
+            });
+}
+
+/// OIIO's ArgParse prints its help on std::cout; `out` gets it instead.
+void printHelp(const OIIO::ArgParse& ap, std::ostream& out)
+{
+    std::streambuf* const cout = std::cout.rdbuf(out.rdbuf());
+    ap.print_help();
+    std::cout.rdbuf(cout);
+}
+
+/// Runs the line's commands in order on a fresh Session; the first that fails ends it. Returns the exit status.
+int runInvocations(const CommandLine& line, const SessionSettings& settings, std::ostream& out, std::ostream& err)
+{
+    Session session(out, err);
+    session.verbosity = settings.verbosity;
+    session.stats = settings.stats;
+    session.nthreads = settings.nthreads;
+    session.maxMemory_bytes = settings.maxMemory_bytes;
+    for (const Invocation& invocation : line.invocations) {
+        Modifiers modifiers;
+        std::string why;
+        modifiersOf(invocation, modifiers, &why);  // checked before the line ran
+        try {
+            if (!invocation.command->run(session, modifiers, invocation.args))
+                break;
+        } catch (const std::bad_alloc&) {
+            session.fail(invocation.command->name + ": out of memory");
+        } catch (const std::exception& e) {
+            session.fail(invocation.command->name + ": internal error: " + e.what());
+        }
+        if (!session.error().empty())
+            break;
+    }
+    if (session.error().empty())
+        return 0;
+    err << "focustool: " << session.error() << "\n";
+    return 1;
+}
+
 }  // namespace
 
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err)
 {
-    Session session(out, err);
-    const CommandRegistry& registry = CommandRegistry::global();
+    CommandLine line;
+    std::string repeated;
+    OIIO::ArgParse ap;
+    declareArguments(ap, CommandRegistry::global(), line, repeated);
+    if (args.empty()) {
+        printHelp(ap, out);
+        return 0;
+    }
     std::vector<const char*> argv{"focustool"};
     for (const std::string& a : args)
         argv.push_back(a.c_str());
     const int argc = int(argv.size());
     argv.push_back(nullptr);  // as a program's argv ends
-
-    OIIO::ArgParse ap;
-    ap.intro("focustool -- a real camera's depth of field for rendered images\n"
-             "Inputs push images on a stack; commands act on the top; -o writes it.")
-        .usage("focustool [options] [INPUT] [--command[:key=value...] ARGS...] ... -o OUTPUT")
-        .add_version(PROJECT_VERSION_STRING)
-        .exit_on_error(false);
-    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
-        const Command* read = registry.find("-i");
-        if (read && session.error().empty() && !read->run(session, Modifiers{}, {a[0]}))
-            ap.abort();
-    });
-    ap.arg("-v").help("Verbose: print what each command does").action([&](OIIO::cspan<const char*>) { session.verbosity = 2; });
-    ap.arg("-q").help("Quiet: only errors").action([&](OIIO::cspan<const char*>) { session.verbosity = 0; });
-    // Set before any command runs, wherever it stands on the line.
-    for (const std::string& a : args)
-        session.stats = session.stats || a == "--stats";
-    ap.arg("--stats")
-        .help("Print one JSON object per command that measures its work (--refocus: image_samples, lens_rays, "
-              "seconds) on stdout")
-        .action([](OIIO::cspan<const char*>) {});
-    ap.arg("--threads %d:N").help("Threads to use (0 = all cores)").action([&](OIIO::cspan<const char*> a) {
-        session.nthreads = OIIO::Strutil::stoi(a[1]);
-    });
-    ap.arg("--maxmem %s:SIZE")
-        .help("Refuse inputs whose reading needs more memory than SIZE (e.g. 8G, 512M; default: half the "
-              "physical memory)")
-        .action([&](OIIO::cspan<const char*> a) {
-            if (!parseMemorySize(a[1], session.maxMemory_bytes)) {
-                session.fail(std::string("--maxmem ") + a[1] + " is not a size such as 8G, 512M or 1000000");
-                ap.abort();
-            }
-        });
-    for (const Command& c : registry.commands())
-        ap.arg(argParseFormat(c).c_str())
-            .help(helpWithModifiers(c))
-            .action([&](OIIO::cspan<const char*> a) { invoke(c, a, session, ap); });
-
-    if (argc <= 1) {
-        ap.print_help();
-        return 0;
-    }
-    int parsed = 0;
-    try {
-        parsed = ap.parse_args(argc, argv.data());
-    } catch (const std::bad_alloc&) {
-        session.fail("out of memory (--maxmem refuses inputs too large to read before reading them)");
-    } catch (const std::exception& e) {
-        session.fail(std::string("internal error: ") + e.what());
-    }
-    if (!session.error().empty()) {
-        err << "focustool: " << session.error() << "\n";
-        return 1;
-    }
-    if (parsed < 0) {
+    if (ap.parse_args(argc, argv.data()) < 0) {
         err << "focustool: " << ap.geterror() << " (see focustool --help)\n";
         return 2;
     }
-    return 0;
+    if (line.help) {
+        printHelp(ap, out);
+        return 0;
+    }
+    if (line.version) {
+        out << PROJECT_VERSION_STRING << "\n";
+        return 0;
+    }
+    SessionSettings settings;
+    std::string why = repeated;
+    for (size_t i = 0; why.empty() && i < line.invocations.size(); ++i) {
+        Modifiers modifiers;
+        modifiersOf(line.invocations[i], modifiers, &why);
+    }
+    if (why.empty() && settingsOf(line.options, settings, &why))
+        return runInvocations(line, settings, out, err);
+    err << "focustool: " << why << "\n";
+    return 1;
 }
 
 }  // namespace focus

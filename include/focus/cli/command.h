@@ -28,6 +28,9 @@ public:
     /// Splits an argument such as "--defocus:psf=lommel:supersample=2" into its command ("--defocus") and
     /// modifiers. A key without '=' gets the value "1".
     static Modifiers parse(const std::string& argument, std::string* command);
+    /// As above into `modifiers`; false with *error naming the key when one is given twice, which is as
+    /// surely a mistake as an unknown key.
+    static bool parse(const std::string& argument, std::string* command, Modifiers& modifiers, std::string* error);
 
     bool has(const std::string& key) const { return values_.count(key) != 0; }
     std::string get(const std::string& key, const std::string& fallback = "") const;

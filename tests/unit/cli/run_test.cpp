@@ -1,0 +1,59 @@
+// focus::runCommandLine in the caller's process: the built-in commands registered, what they print on the
+// caller's streams, and nothing of one call's state seen by the next.
+#include "focus/cli/run.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+namespace {
+
+struct Result {
+    int status = -1;
+    std::string out, err;
+};
+
+Result call(const std::vector<std::string>& args)
+{
+    std::ostringstream out, err;
+    Result r;
+    r.status = focus::runCommandLine(args, out, err);
+    r.out = out.str();
+    r.err = err.str();
+    return r;
+}
+
+TEST(RunCommandLine, PrintsOnTheCallersStreams)
+{
+    const Result lensinfo = call({"--lensinfo:focal=55:fstop=5.6:focus=2000:units=mm"});
+    EXPECT_EQ(lensinfo.status, 0) << lensinfo.err;
+    EXPECT_NE(lensinfo.out.find("\"hyperfocal_mm\""), std::string::npos) << lensinfo.out;
+    EXPECT_EQ(lensinfo.err, "");
+    const Result help = call({"--help"});
+    EXPECT_EQ(help.status, 0);
+    for (const char* command : {"--defocus", "--refocus", "--render", "--vdbdeep", "-o"})
+        EXPECT_NE(help.out.find(command), std::string::npos) << command;
+    const Result version = call({"--version"});
+    EXPECT_EQ(version.status, 0);
+    EXPECT_FALSE(version.out.empty());
+}
+
+TEST(RunCommandLine, ReturnsTheToolsExitStatus)
+{
+    const Result bad = call({"--lensinfo:focal=55:fstop=0:focus=2"});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.err.find("focustool: --lensinfo:"), std::string::npos) << bad.err;
+    EXPECT_EQ(call({"--nosuchcommand"}).status, 2);
+}
+
+TEST(RunCommandLine, OneCallsSceneIsNotTheNexts)
+{
+    const std::string scene = std::string(FOCUS_SOURCE_DIR) + "/samples/potmesil.json";
+    const Result first = call({"--scene", scene, "--render:width=8:height=8", "--info"});
+    ASSERT_EQ(first.status, 0) << first.err;
+    const Result second = call({"--render:width=8:height=8"});
+    EXPECT_EQ(second.status, 1);
+    EXPECT_NE(second.err.find("needs a --scene"), std::string::npos) << second.err;
+}
+
+}  // namespace
