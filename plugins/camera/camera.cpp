@@ -42,7 +42,8 @@ bool getResolution(const Modifiers& m, int& width, int& height, std::string& why
         return true;
     int w = 0, h = 0;
     char tail = 0;
-    if (std::sscanf(m.get("res").c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 65536 || h > 65536) {
+    if (std::sscanf(m.get("res").c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1
+        || w > focus::kMostImageSide_px || h > focus::kMostImageSide_px) {
         why = "res=" + m.get("res") + " is not WIDTHxHEIGHT in pixels";
         return false;
     }
@@ -90,19 +91,17 @@ bool setPose(Session& s, const Modifiers& m, const std::optional<OIIO::ImageSpec
     const bool fromHeader = spec && focus::cameraFromSpec(*spec, camera, &why);
     if (m.has("from") && !fromHeader)
         return s.fail("--camera: " + m.get("from") + ": " + why);
+    std::string units = focus::lengthUnitName(camera.units);
+    if (!m.getChoice("units", {"mm", "cm", "m", "in", "ft"}, units, &why))
+        return s.fail("--camera: " + why);
     if (!fromHeader && !asksForPose(m) && spec)
         return true;  // an image without a pose, none given: only its lens is wanted
+    camera.units = *focus::parseLengthUnit(units);
     focus::SceneCamera& c = camera.camera;
     if (!m.getNumber("focal", c.focalLength_mm, &why) || !m.getNumber("sensor", c.sensorWidth_mm, &why)
         || !getResolution(m, c.width, c.height, why) || !m.getVector("eye", c.position, &why)
         || !m.getVector("target", c.lookAt, &why) || !m.getVector("up", c.up, &why))
         return s.fail("--camera: " + why);
-    if (m.has("units")) {
-        const std::optional<focus::LengthUnit> units = focus::parseLengthUnit(m.get("units"));
-        if (!units)
-            return s.fail("--camera: units=" + m.get("units") + " is not mm, cm, m, in or ft");
-        camera.units = *units;
-    }
     if (!(c.focalLength_mm > 0.0) || !(c.sensorWidth_mm > 0.0))
         return s.fail("--camera: focal= and sensor= must be positive (mm)");
     if (const std::string problem = poseProblem(c); !problem.empty())

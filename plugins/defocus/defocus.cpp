@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 
 namespace {
@@ -62,32 +63,26 @@ bool readNumber(const focus::Modifiers& m, const char* key, double& value, bool 
     return false;
 }
 
-bool readInt(const focus::Modifiers& m, const char* key, int& value, int least, std::string& why)
-{
-    if (!m.has(key))
-        return true;
-    if (!m.getInt(key, value, &why))
-        return false;
-    if (value >= least)
-        return true;
-    why = std::string(key) + "=" + m.get(key) + " must be at least " + std::to_string(least);
-    return false;
-}
+constexpr int kMostInt = std::numeric_limits<int>::max();
 
 bool positive(double x) { return x > 0.0; }
 bool unitInterval(double x) { return x >= 0.0 && x <= 1.0; }
 bool anyAngle(double) { return true; }
 bool l1Distance(double x) { return x > 0.0 && x <= 2.0; }
 
-/// key=NAME into `value` by `parse`; `names` completes "key=NAME is not …" when it parses to nothing.
+/// key=NAME, one of `names`, into `value` by the library's `parse`.
 template <class T, class Parse>
-bool readChoice(const focus::Modifiers& m, const char* key, Parse parse, const char* names, T& value, std::string& why)
+bool readChoice(const focus::Modifiers& m, const char* key, Parse parse, const std::vector<std::string>& names,
+                T& value, std::string& why)
 {
-    if (!m.has(key))
-        return true;
-    const std::optional<T> parsed = parse(m.get(key));
+    std::string name;
+    if (!m.getChoice(key, names, name, &why))
+        return false;
+    if (name.empty())
+        return true;  // not given
+    const std::optional<T> parsed = parse(name);
     if (!parsed) {
-        why = std::string(key) + "=" + m.get(key) + " is not " + names;
+        why = std::string(key) + "=" + name + " is not known to the library";
         return false;
     }
     value = *parsed;
@@ -97,7 +92,8 @@ bool readChoice(const focus::Modifiers& m, const char* key, Parse parse, const c
 /// psf= and kernel=: kernel= alone selects psf=image, psf=image needs kernel=.
 bool readKind(const focus::Modifiers& m, focus::PsfParams& psf, std::string& why)
 {
-    if (!readChoice(m, "psf", focus::parsePsfKind, "one of lommel, airy, disc, gaussian, blades, image", psf.kind, why))
+    if (!readChoice(m, "psf", focus::parsePsfKind, {"lommel", "airy", "disc", "gaussian", "blades", "image"},
+                    psf.kind, why))
         return false;
     if (!m.has("psf") && m.has("kernel"))
         psf.kind = focus::PsfKind::Image;
@@ -135,29 +131,14 @@ bool readWavelengths(const focus::Modifiers& m, focus::DefocusOptions& options, 
     return true;
 }
 
-bool readFlag(const focus::Modifiers& m, const char* key, bool& value, std::string& why)
-{
-    if (!m.has(key))
-        return true;
-    const std::string v = m.get(key);
-    if (v != "0" && v != "1") {
-        why = std::string(key) + "=" + v + " is not 0 or 1";
-        return false;
-    }
-    value = v == "1";
-    return true;
-}
-
 bool readTableOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
 {
-    const std::string interp = m.get("interp", "nearest");
-    if (interp != "nearest" && interp != "linear") {
-        why = "interp=" + interp + " is not nearest or linear";
+    std::string interp = "nearest";
+    if (!m.getChoice("interp", {"nearest", "linear"}, interp, &why))
         return false;
-    }
     options.bank.interpolation =
         interp == "linear" ? focus::TableInterpolation::Linear : focus::TableInterpolation::Nearest;
-    return readFlag(m, "normalize", options.normalize, why)
+    return m.getFlag("normalize", options.normalize, &why)
            && readNumber(m, "tolerance", options.bank.maxNeighbourDifference, l1Distance, "lie in (0, 2]", why);
 }
 
@@ -165,10 +146,10 @@ bool readTableOptions(const focus::Modifiers& m, focus::DefocusOptions& options,
 bool readDepthInterpretation(const focus::Modifiers& m, focus::DepthInterpretation& depth, std::string& why)
 {
     focus::LengthUnit units = focus::LengthUnit::Metre;
-    if (!readChoice(m, "depthmode", focus::parseDepthMode, "z, radial, inverse or normalized", depth.mode, why)
-        || !readChoice(m, "units", focus::parseLengthUnit, "one of mm, cm, m, in, ft", units, why)
+    if (!readChoice(m, "depthmode", focus::parseDepthMode, {"z", "radial", "inverse", "normalized"}, depth.mode, why)
+        || !readChoice(m, "units", focus::parseLengthUnit, {"mm", "cm", "m", "in", "ft"}, units, why)
         || !m.getNumber("near", depth.near, &why) || !m.getNumber("far", depth.far, &why)
-        || !readFlag(m, "zpremult", depth.premultiplied, why))
+        || !m.getFlag("zpremult", depth.premultiplied, &why))
         return false;
     if (m.has("units"))
         depth.units = units;
@@ -178,10 +159,10 @@ bool readDepthInterpretation(const focus::Modifiers& m, focus::DepthInterpretati
 
 bool readMethodOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
 {
-    return readChoice(m, "method", focus::parseDefocusMethod, "fft, layered or potmesil", options.method, why)
-           && readInt(m, "fftmerge", options.fftMergedLevels, 0, why)
-           && readFlag(m, "coc", options.cocChannel, why) && readFlag(m, "matte", options.focusMatte, why)
-           && readFlag(m, "infill", options.inFill, why)
+    return readChoice(m, "method", focus::parseDefocusMethod, {"fft", "layered", "potmesil"}, options.method, why)
+           && m.getInt("fftmerge", options.fftMergedLevels, 0, kMostInt, &why)
+           && m.getFlag("coc", options.cocChannel, &why) && m.getFlag("matte", options.focusMatte, &why)
+           && m.getFlag("infill", options.inFill, &why)
            && readNumber(m, "slab", options.slabWidth_px, positive, "be a positive number of px", why);
 }
 
@@ -191,11 +172,11 @@ bool readOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std:
     options.depthChannel = m.get("z");
     return readKind(m, psf, why)
            && readNumber(m, "wavelength", psf.wavelength_nm, positive, "be a positive number of nm", why)
-           && readWavelengths(m, options, why) && readInt(m, "blades", psf.blades, 3, why)
+           && readWavelengths(m, options, why) && m.getInt("blades", psf.blades, 3, kMostInt, &why)
            && readNumber(m, "rotation", psf.rotation_deg, anyAngle, "be an angle in degrees", why)
            && readNumber(m, "roundness", psf.roundness, unitInterval, "lie in [0, 1]", why)
            && readNumber(m, "aspect", psf.aspect, positive, "be a positive width/height ratio", why)
-           && readInt(m, "supersample", options.supersample, 1, why) && readTableOptions(m, options, why)
+           && m.getInt("supersample", options.supersample, 1, kMostInt, &why) && readTableOptions(m, options, why)
            && readDepthInterpretation(m, options.depth, why) && readMethodOptions(m, options, why);
 }
 
@@ -221,12 +202,13 @@ std::string describe(const focus::DefocusOptions& options, const focus::DefocusS
 const OIIO::ImageBuf* withFiniteColour(focus::Session& s, const focus::Modifiers& m, const OIIO::ImageBuf& in,
                                        const std::string& depthChannel, OIIO::ImageBuf& fixed, long long* count)
 {
-    const auto policy = focus::parseNonFinitePolicy(m.get("nonfinite", "drop"));
-    if (!policy) {
-        s.fail("--defocus: nonfinite=" + m.get("nonfinite") + " is not drop or clamp");
+    focus::NonFinitePolicy policy = focus::NonFinitePolicy::Drop;
+    std::string why;
+    if (!readChoice(m, "nonfinite", focus::parseNonFinitePolicy, {"drop", "clamp"}, policy, why)) {
+        s.fail("--defocus: " + why);
         return nullptr;
     }
-    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), *policy,
+    *count = focus::fixNonFinite(fixed, in, focus::findDepthChannel(in.spec(), depthChannel, nullptr), policy,
                                  s.nthreads);
     return *count > 0 ? &fixed : &in;
 }

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <ostream>
 
 namespace {
@@ -47,7 +48,7 @@ bool readInput(Session& s, const Modifiers& m, const Args& args)
     const std::string& path = args.at(0);
     int subimage = 0;
     std::string why;
-    if (!m.getInt("subimage", subimage, &why))
+    if (!m.getInt("subimage", subimage, 0, std::numeric_limits<int>::max(), &why))
         return s.fail("-i " + path + ": " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();
     if (!focus::readImage(path, *buf, &why, subimage, s.maxMemory_bytes))

@@ -28,31 +28,21 @@ bool applyNumber(const focus::Modifiers& m, const char* key, double& value, std:
 /// Applies the lens modifiers to `lens`. focus= is in scene units, so units= is read first.
 bool applyLensModifiers(const focus::Modifiers& m, focus::Lens& lens, std::string& why)
 {
-    if (m.has("units")) {
-        auto unit = focus::parseLengthUnit(m.get("units"));
-        if (!unit) {
-            why = "units=" + m.get("units") + " is not one of m, cm, mm, in, ft";
-            return false;
-        }
-        lens.sceneUnits = *unit;
-    }
+    std::string units = focus::lengthUnitName(lens.sceneUnits);
+    if (!m.getChoice("units", {"m", "cm", "mm", "in", "ft"}, units, &why))
+        return false;
+    lens.sceneUnits = *focus::parseLengthUnit(units);
     double focusInScene = lens.focusDistance_mm / focus::millimetresPer(lens.sceneUnits);
     if (!applyNumber(m, "focal", lens.focalLength_mm, why) || !applyNumber(m, "fstop", lens.fNumber, why)
         || !applyNumber(m, "sensor", lens.sensorWidth_mm, why) || !applyNumber(m, "coc", lens.acceptableCoc_mm, why)
         || !applyNumber(m, "focus", focusInScene, why))
         return false;
     lens.focusDistance_mm = focus::sceneToMillimetres(lens, focusInScene);
-    if (m.has("model")) {
-        const std::string model = m.get("model");
-        if (model == "fov" || model == "default")
-            lens.cocModel = focus::CocModel::FixedFieldOfView;
-        else if (model == "potmesil")
-            lens.cocModel = focus::CocModel::Potmesil;
-        else {
-            why = "model=" + model + " is not fov or potmesil";
-            return false;
-        }
-    }
+    std::string model;
+    if (!m.getChoice("model", {"fov", "default", "potmesil"}, model, &why))
+        return false;
+    if (!model.empty())
+        lens.cocModel = model == "potmesil" ? focus::CocModel::Potmesil : focus::CocModel::FixedFieldOfView;
     why = focus::validateLens(lens);
     return why.empty();
 }

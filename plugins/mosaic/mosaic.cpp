@@ -2,17 +2,22 @@
 #include "focus/cli/command.h"
 #include "focus/cli/mosaic.h"
 
+#include <limits>
+
 namespace {
+
+constexpr int kMostInt = std::numeric_limits<int>::max();
 
 bool mosaicCommand(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>& args)
 {
     int columns = 0, count = int(s.stack.size()), pad = 0;
     std::string why;
     const focus::Modifiers columnArg = focus::Modifiers::parse("x:columns=" + args.at(0), nullptr);
-    if (!columnArg.getInt("columns", columns, &why) || !m.getInt("count", count, &why) || !m.getInt("pad", pad, &why))
+    if (!columnArg.getInt("columns", columns, &why) || !m.getInt("count", count, 1, kMostInt, &why)
+        || !m.getInt("pad", pad, 0, focus::kMostImageSide_px, &why))
         return s.fail("--mosaic: " + why);
-    if (count < 1 || !s.top("--mosaic", size_t(count)))
-        return s.fail("--mosaic: count must be at least 1");
+    if (!s.top("--mosaic", size_t(count)))
+        return false;
     std::vector<const OIIO::ImageBuf*> images;
     for (size_t i = s.stack.size() - size_t(count); i < s.stack.size(); ++i)
         images.push_back(s.stack[i].buf.get());

@@ -43,7 +43,8 @@ bool pushPsfPlot(focus::Session& s, const focus::Modifiers& m, const std::vector
     int width = 800, height = 500;
     std::string why;
     if ((m.has("u") && !parseNumberList(m.get("u"), u, why)) || !m.getNumber("vmax", vmax, &why)
-        || !m.getInt("width", width, &why) || !m.getInt("height", height, &why))
+        || !m.getInt("width", width, 1, focus::kMostImageSide_px, &why)
+        || !m.getInt("height", height, 1, focus::kMostImageSide_px, &why))
         return s.fail("--psfplot: " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();
     if (!focus::plotLommelProfiles(*buf, u, vmax, width, height))

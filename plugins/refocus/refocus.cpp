@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
+
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
@@ -32,26 +34,28 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"z", "depth channel of a flat input (default Z, else depth.Z)"},
 };
 
+/// The most rays a pixel may trace with adaptive=0, as --render:mode=thinlens allows.
+constexpr int kMostRaysPerPixel = 1 << 20;
+
 bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std::string& why)
 {
-    int adaptive = 0, seed = 0, refine = 1, check = 1;
+    int seed = 0;
     options.samples.depthChannel = m.get("z");
     options.frequency.samples = options.samples;
-    const bool ok = m.getInt("adaptive", adaptive, &why) && m.getInt("spp", options.spp, &why)
+    const bool ok = m.getFlag("adaptive", options.adaptive, &why)
+                    && m.getInt("spp", options.spp, 1, kMostRaysPerPixel, &why)
                     && m.getNumber("quality", options.frequency.quality, &why)
                     && m.getInt("neighbours", options.neighbours, &why)
                     && m.getNumber("mindensity", options.minDensity, &why)
                     && m.getNumber("densityscale", options.densityScale, &why)
-                    && m.getInt("pilot", options.pilotRays, &why) && m.getInt("refine", refine, &why)
-                    && m.getInt("check", check, &why)
+                    && m.getInt("pilot", options.pilotRays, &why) && m.getFlag("refine", options.refine, &why)
+                    && m.getFlag("check", options.checkReconstruction, &why)
                     && m.getInt("grid", options.frequency.grid_px, &why)
                     && m.getNumber("ns", options.frequency.maxImageDensity, &why)
                     && m.getInt("nl", options.frequency.maxLensSamples, &why)
                     && m.getInt("spectrum", options.frequency.spectrumSamples, &why)
-                    && m.getNumber("tolerance", options.depthTolerance, &why) && m.getInt("seed", seed, &why);
-    options.adaptive = adaptive != 0;
-    options.refine = refine != 0;
-    options.checkReconstruction = check != 0;
+                    && m.getNumber("tolerance", options.depthTolerance, 0.0, std::numeric_limits<double>::max(), &why)
+                    && m.getInt("seed", seed, 0, std::numeric_limits<int>::max(), &why);
     options.seed = uint32_t(seed);
     return ok;
 }

@@ -7,6 +7,7 @@
 #include <OpenImageIO/strutil.h>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 
 namespace {
@@ -42,12 +43,10 @@ bool checkModeModifiers(Session& s, const Modifiers& m, const std::string& mode)
 bool readCommonOptions(const Modifiers& m, int& width, int& height, uint32_t& seed, std::string& why)
 {
     int seedValue = 0;
-    if (!m.getInt("width", width, &why) || !m.getInt("height", height, &why) || !m.getInt("seed", seedValue, &why))
+    if (!m.getInt("width", width, 1, focus::kMostImageSide_px, &why)
+        || !m.getInt("height", height, 1, focus::kMostImageSide_px, &why)
+        || !m.getInt("seed", seedValue, 0, std::numeric_limits<int>::max(), &why))
         return false;
-    if (seedValue < 0) {
-        why = "seed=" + m.get("seed") + " must not be negative";
-        return false;
-    }
     seed = uint32_t(seedValue);
     return true;
 }
@@ -75,11 +74,9 @@ bool renderMode(Session& s, const Modifiers& m, const focus::Scene& scene, const
         return false;
     if (mode == "pinhole")
         return focus::renderPinhole(image, scene, opt, {}, s.nthreads);
-    const std::string hits = m.get("hits", "visible");
-    if (hits != "visible" && hits != "all") {
-        why = "hits=" + hits + " is not visible or all";
+    std::string hits = "visible";
+    if (!m.getChoice("hits", {"visible", "all"}, hits, &why))
         return false;
-    }
     opt.hits = hits == "all" ? focus::DeepHits::All : focus::DeepHits::Visible;
     return focus::renderDeep(image, scene, opt, {}, s.nthreads);
 }
@@ -89,14 +86,14 @@ bool renderScene(Session& s, const Modifiers& m, const Args&)
     const std::shared_ptr<const focus::Scene> scene = s.scene;
     if (!scene)
         return s.fail("--render needs a --scene FILE before it");
-    const std::string mode = m.get("mode", "pinhole");
-    if (mode != "pinhole" && mode != "deep" && mode != "thinlens")
-        return s.fail("--render: mode=" + mode + " is not pinhole, deep or thinlens");
+    std::string mode = "pinhole";
+    std::string why;
+    if (!m.getChoice("mode", {"pinhole", "deep", "thinlens"}, mode, &why))
+        return s.fail("--render: " + why);
     if (!checkModeModifiers(s, m, mode))
         return false;
     auto image = std::make_shared<OIIO::ImageBuf>();
     focus::RenderStats stats;
-    std::string why;
     if (!renderMode(s, m, *scene, mode, *image, stats, why)) {
         const std::string problem = why.empty() ? image->geterror() : why;
         return s.fail("--render: " + scene->source + ": " + OIIO::Strutil::replace(problem, "\n", " ", true));

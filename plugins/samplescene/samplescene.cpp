@@ -4,12 +4,17 @@
 
 namespace {
 
+/// Colour samples per pixel along each axis: beyond it the picture no longer changes, only the time it takes.
+constexpr int kMostSupersample = 16;
+
 bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
     focus::SampleSceneOptions opt;
     std::string why;
-    if (!m.getInt("width", opt.width, &why) || !m.getInt("height", opt.height, &why)
-        || !m.getInt("supersample", opt.supersample, &why) || !m.getNumber("focal", opt.focalLength_mm, &why)
+    if (!m.getInt("width", opt.width, 1, focus::kMostImageSide_px, &why)
+        || !m.getInt("height", opt.height, 1, focus::kMostImageSide_px, &why)
+        || !m.getInt("supersample", opt.supersample, 1, kMostSupersample, &why)
+        || !m.getNumber("focal", opt.focalLength_mm, &why)
         || !m.getNumber("sensor", opt.sensorWidth_mm, &why))
         return s.fail("--samplescene: " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -103,17 +104,16 @@ bool vdbDeep(Session& s, const Modifiers& m, const Args&)
 bool makeFog(Session& s, const Modifiers& m, const Args& args)
 {
     focus::FogShape shape;
-    const std::string kind = m.get("shape", "puff");
-    if (kind != "puff" && kind != "box")
-        return s.fail("--makefog: shape=" + kind + " is not puff or box");
-    shape.kind = kind == "box" ? focus::FogShape::Kind::Box : focus::FogShape::Kind::Puff;
+    std::string kind = "puff";
     Imath::V3d size = shape.halfSize * 2.0;
     int seed = 0;
     std::string why;
-    if (!m.getVector("centre", shape.centre, &why) || !m.getVector("size", size, &why)
-        || !m.getNumber("radius", shape.radius, &why) || !m.getNumber("voxel", shape.voxelSize, &why)
-        || !m.getNumber("density", shape.density, &why) || !m.getInt("seed", seed, &why) || seed < 0)
-        return s.fail("--makefog: " + (why.empty() ? "seed=" + m.get("seed") + " must not be negative" : why));
+    if (!m.getChoice("shape", {"puff", "box"}, kind, &why) || !m.getVector("centre", shape.centre, &why)
+        || !m.getVector("size", size, &why) || !m.getNumber("radius", shape.radius, &why)
+        || !m.getNumber("voxel", shape.voxelSize, &why) || !m.getNumber("density", shape.density, &why)
+        || !m.getInt("seed", seed, 0, std::numeric_limits<int>::max(), &why))
+        return s.fail("--makefog: " + why);
+    shape.kind = kind == "box" ? focus::FogShape::Kind::Box : focus::FogShape::Kind::Puff;
     shape.halfSize = size * 0.5;
     shape.seed = uint32_t(seed);
     if (!focus::writeFogShape(args.at(0), shape, &why))

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <dlfcn.h>
 #include <iostream>
+#include <limits>
 #include <unistd.h>
 
 namespace focus {
@@ -79,6 +80,88 @@ bool Modifiers::getInt(const std::string& key, int& value, std::string* error) c
         return false;
     }
     value = int(d);
+    return true;
+}
+
+namespace {
+
+/// "at least 1", "at most 2", "in [0, 1]": the range [least, most], an end at the type's limit left open.
+template <class T>
+std::string rangeText(T least, T most)
+{
+    if (most == std::numeric_limits<T>::max())
+        return OIIO::Strutil::fmt::format("at least {}", least);
+    if (least == std::numeric_limits<T>::lowest())
+        return OIIO::Strutil::fmt::format("at most {}", most);
+    return OIIO::Strutil::fmt::format("in [{}, {}]", least, most);
+}
+
+template <class T>
+bool checkRange(const Modifiers& m, const std::string& key, T value, T least, T most, std::string* error)
+{
+    if (value >= least && value <= most)
+        return true;
+    if (error)
+        *error = "modifier " + key + "=" + m.get(key) + " must be " + rangeText(least, most);
+    return false;
+}
+
+}  // namespace
+
+bool Modifiers::getNumber(const std::string& key, double& value, double least, double most,
+                          std::string* error) const
+{
+    double parsed = value;
+    if (!has(key))
+        return true;
+    if (!getNumber(key, parsed, error) || !checkRange(*this, key, parsed, least, most, error))
+        return false;
+    value = parsed;
+    return true;
+}
+
+bool Modifiers::getInt(const std::string& key, int& value, int least, int most, std::string* error) const
+{
+    int parsed = value;
+    if (!has(key))
+        return true;
+    if (!getInt(key, parsed, error) || !checkRange(*this, key, parsed, least, most, error))
+        return false;
+    value = parsed;
+    return true;
+}
+
+bool Modifiers::getFlag(const std::string& key, bool& value, std::string* error) const
+{
+    if (!has(key))
+        return true;
+    const std::string text = get(key);
+    const bool on = text == "1" || text == "true" || text == "on";
+    if (!on && text != "0" && text != "false" && text != "off") {
+        if (error)
+            *error = "modifier " + key + "=" + text + " is not a flag: 1 (true, on) or 0 (false, off)";
+        return false;
+    }
+    value = on;
+    return true;
+}
+
+bool Modifiers::getChoice(const std::string& key, const std::vector<std::string>& choices, std::string& value,
+                          std::string* error) const
+{
+    if (!has(key))
+        return true;
+    const std::string text = get(key);
+    if (std::find(choices.begin(), choices.end(), text) == choices.end()) {
+        if (error) {
+            const std::vector<std::string> head(choices.begin(), choices.end() - (choices.empty() ? 0 : 1));
+            *error = "modifier " + key + "=" + text + " is not "
+                     + (head.empty() ? OIIO::Strutil::join(choices, "")
+                                     : OIIO::Strutil::join(head, ", ") + " or " + choices.back());
+        }
+        return false;
+    }
+    value = text;
     return true;
 }
 

@@ -37,6 +37,16 @@ public:
     /// The value as a number; false with *error naming the key when it is not one.
     bool getNumber(const std::string& key, double& value, std::string* error) const;
     bool getInt(const std::string& key, int& value, std::string* error) const;
+    /// As getNumber() and getInt(), and within [least, most]; false with *error naming the key and the range.
+    bool getNumber(const std::string& key, double& value, double least, double most, std::string* error) const;
+    bool getInt(const std::string& key, int& value, int least, int most, std::string* error) const;
+    /// value ← true for 1, true or on, false for 0, false or off (left alone when the key is absent; a key
+    /// without '=' is 1); false with *error naming the key for anything else.
+    bool getFlag(const std::string& key, bool& value, std::string* error) const;
+    /// value ← the key's value when it is one of `choices` (left alone when absent); false with *error naming
+    /// the key and the choices otherwise.
+    bool getChoice(const std::string& key, const std::vector<std::string>& choices, std::string& value,
+                   std::string* error) const;
     /// values ← the comma-separated numbers of `key` (left alone when it is absent): exactly `count` of them,
     /// or with count 0 one or three (a grey or an RGB colour); false with *error naming the key otherwise.
     bool getNumbers(const std::string& key, size_t count, std::vector<double>& values, std::string* error) const;
@@ -95,6 +105,9 @@ public:
 private:
     std::string error_;
 };
+
+/// The widest or tallest image a command makes (width=, height=, res=).
+constexpr int kMostImageSide_px = 65536;
 
 /// --lens's modifier for the value: "focal", "sensor", "fstop", "focus".
 const char* lensModifierFor(LensValue value);
