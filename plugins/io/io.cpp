@@ -202,7 +202,7 @@ CommandRegistrar writeCommand{
     Command{"-o", "FILE", 1, "Write the top image (atomically: temporary file, then rename)",
             {{"type", "pixel data type: half (EXR default), float, uint8, uint16"},
              {"colorspace", "encode for this colour space (as --tocolorspace)"}},
-            writeOutput}};
+            writeOutput, /*wholeFrame=*/false, /*writesFiles=*/true}};
 CommandRegistrar infoCommand{Command{"--info", "", 0, "Print the top image's size, channels and camera", {}, printInfo}};
 CommandRegistrar channelsCommand{Command{"--ch", "CHANNELS", 1,
                                          "Select, reorder, rename (R=full.Combined.R) or fill (A=1) channels", {},

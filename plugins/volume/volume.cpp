@@ -149,6 +149,6 @@ focus::CommandRegistrar makeFogCommand{focus::Command{
      {"voxel", "voxel edge (default 0.1)"},
      {"density", "extinction per unit: the box's, the puff core's mean (default 1)"},
      {"seed", "puff: a different puff of the same size (default 0)"}},
-    makeFog}};
+    makeFog, /*wholeFrame=*/false, /*writesFiles=*/true}};
 
 }  // namespace

@@ -124,6 +124,8 @@ struct Command {
     /// A pass over whole frames (defocus, refocus, render…): focustool then runs with glibc's heap tuned
     /// (tuned_heap.h), which such a pass's hundreds of MB repay, where a --lensinfo would only pay the restart.
     bool wholeFrame = false;
+    /// Its arguments are files it writes (-o, --makefog), not inputs: what --skipexisting compares.
+    bool writesFiles = false;
 };
 
 class CommandRegistry {

@@ -13,4 +13,10 @@ namespace focus {
 /// not parse. Plugins on FOCUS_PLUGIN_PATH are the caller's to load (focus::loadPlugins) before the call.
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// The frames runCommandLine(args) would run, in order: --frames, else those its file names list
+/// ("shot.1001-1100#.exr"), else those whose files its first input pattern names. Empty when the line has no
+/// frame pattern, no @FILE value and no --frames (it runs once), and, with *error set, when it does not parse
+/// or its frames cannot be told. A farm splits them and runs each chunk with `--frames a-b` added.
+std::vector<int> framesOf(const std::vector<std::string>& args, std::string* error);
+
 }  // namespace focus

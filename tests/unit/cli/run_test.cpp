@@ -56,4 +56,25 @@ TEST(RunCommandLine, OneCallsSceneIsNotTheNexts)
     EXPECT_NE(second.err.find("needs a --scene"), std::string::npos) << second.err;
 }
 
+TEST(FramesOf, AreTheFramesTheLineWouldRun)
+{
+    std::string why;
+    EXPECT_EQ(focus::framesOf({"in.1001-1003#.exr", "-o", "out.#.exr"}, &why), (std::vector<int>{1001, 1002, 1003}));
+    EXPECT_EQ(focus::framesOf({"in.1001-1100#.exr", "--frames", "1010-1011", "-o", "out.#.exr"}, &why),
+              (std::vector<int>{1010, 1011}));
+    EXPECT_EQ(focus::framesOf({"--frames", "1-10x3", "--lensinfo:focal=50:fstop=2:focus=3"}, &why),
+              (std::vector<int>{1, 4, 7, 10}));
+    EXPECT_TRUE(focus::framesOf({"in.exr", "-o", "out.exr"}, &why).empty());
+    EXPECT_EQ(why, "");
+}
+
+TEST(FramesOf, AreEmptyWithTheReasonWhenTheyCannotBeTold)
+{
+    std::string why;
+    EXPECT_TRUE(focus::framesOf({"--frames", "x", "--lensinfo"}, &why).empty());
+    EXPECT_NE(why.find("--frames x"), std::string::npos) << why;
+    EXPECT_TRUE(focus::framesOf({"--nosuchcommand"}, &why).empty());
+    EXPECT_NE(why.find("--nosuchcommand"), std::string::npos) << why;
+}
+
 }  // namespace
