@@ -12,9 +12,11 @@
 #include <OpenImageIO/strutil.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -218,12 +220,32 @@ void declareArguments(OIIO::ArgParse& ap, const CommandRegistry& registry, Comma
             });
 }
 
-/// OIIO's ArgParse prints its help on std::cout; `out` gets it instead.
+/// OIIO's ArgParse prints its help on std::cout; `out` gets it instead, and any failure to take it.
 void printHelp(const OIIO::ArgParse& ap, std::ostream& out)
 {
-    std::streambuf* const cout = std::cout.rdbuf(out.rdbuf());
+    if (&out == &std::cout) {
+        ap.print_help();
+        return;
+    }
+    std::streambuf* const cout = std::cout.rdbuf(out.rdbuf());  // rdbuf() clears the state: keep what printing set
     ap.print_help();
+    const std::ios::iostate printed = std::cout.rdstate();
     std::cout.rdbuf(cout);
+    out.setstate(printed);
+}
+
+/// What was printed on `out`, flushed: false with *error saying why when it could not be written (a reader
+/// that has gone, a full disk), which would otherwise pass unnoticed.
+bool flushed(std::ostream& out, std::string* error)
+{
+    if (out.good()) {
+        errno = 0;
+        out.flush();
+    }
+    if (out.good())
+        return true;  // else errno is what the write that failed, now or before, met
+    *error = std::string("the printed output cannot be written") + (errno ? ": " + std::string(std::strerror(errno)) : "");
+    return false;
 }
 
 /// Runs the line's commands in order on a fresh Session; the first that fails ends it, its error printed after
@@ -250,6 +272,9 @@ int runInvocations(const CommandLine& line, std::ostream& out, std::ostream& err
         if (!session.error().empty())
             break;
     }
+    std::string unprinted;
+    if (session.error().empty() && !flushed(out, &unprinted))
+        session.fail(unprinted);
     if (session.error().empty())
         return 0;
     err << "focustool: " << label << session.error() << "\n";
@@ -482,13 +507,16 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
         err << "focustool: " << error << "\n";
         return status;
     }
-    if (args.empty() || line.help) {
-        printHelp(ap, out);
-        return 0;
-    }
-    if (line.version) {
-        out << PROJECT_VERSION_STRING << "\n";
-        return 0;
+    if (args.empty() || line.help || line.version) {
+        errno = 0;
+        if (line.version)
+            out << PROJECT_VERSION_STRING << "\n";
+        else
+            printHelp(ap, out);
+        if (flushed(out, &error))
+            return 0;
+        err << "focustool: " << error << "\n";
+        return 1;
     }
     Sequence sequence;
     if (!sequenceOf(line, sequence, &error)) {

@@ -14,8 +14,8 @@
 
 namespace {
 
-/// A farm's scheduler stops a job with SIGTERM (or SIGINT, SIGHUP): remove the output being written, then end
-/// by the same signal so the caller still sees why.
+/// A farm's scheduler stops a job with SIGTERM (or SIGINT, SIGHUP, SIGQUIT, SIGUSR1): remove the output being
+/// written, then end by the same signal so the caller still sees why.
 void removeOutputAndStop(int signal)
 {
     focus::removeUnfinishedOutput();
@@ -25,11 +25,13 @@ void removeOutputAndStop(int signal)
 
 void installSignalHandlers()
 {
-    for (int signal : {SIGINT, SIGTERM, SIGHUP})
+    for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1})
         std::signal(signal, removeOutputAndStop);
     // A file-size limit (ulimit -f, a quota) must make the write fail, which then removes its temporary file,
-    // rather than kill the process halfway through it.
+    // rather than kill the process halfway through it; and a reader that has gone (`focustool --stats … | head`)
+    // must make printing fail, which runCommandLine reports, rather than kill it with no word.
     std::signal(SIGXFSZ, SIG_IGN);
+    std::signal(SIGPIPE, SIG_IGN);
 }
 
 /// Whether the command line names a command that passes over whole frames (Command::wholeFrame).
