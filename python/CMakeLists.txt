@@ -17,16 +17,6 @@ endif()
 set(FOCUS_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/focus)
 pybind11_add_module(focus_python MODULE NO_EXTRAS module.cpp)
 target_link_libraries(focus_python PRIVATE focus_cli)
-# The built-in commands each call runs (module.cpp): the plugins/ sources compiled in, where focus_cli does not
-# hold them (FOCUS_PLUGIN_SOURCES lists them for focustool then).
-if(FOCUS_PLUGIN_SOURCES)
-  add_library(focus_python_commands OBJECT ${FOCUS_PLUGIN_SOURCES})
-  target_link_libraries(focus_python_commands PRIVATE focus_cli nlohmann_json::nlohmann_json)
-  target_compile_options(focus_python_commands PRIVATE ${FOCUS_WARNINGS})
-  target_precompile_headers(focus_python_commands PRIVATE <OpenImageIO/imagebuf.h> <OpenImageIO/strutil.h> <string>
-                            <vector>)
-  target_link_libraries(focus_python PRIVATE focus_python_commands)
-endif()
 target_compile_options(focus_python PRIVATE ${FOCUS_WARNINGS})
 target_compile_definitions(focus_python PRIVATE FOCUS_VERSION="${PROJECT_VERSION}")
 set_target_properties(focus_python PROPERTIES OUTPUT_NAME _focus LIBRARY_OUTPUT_DIRECTORY ${FOCUS_PYTHON_PACKAGE_DIR})

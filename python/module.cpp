@@ -9,9 +9,7 @@
 
 #include "focus/cli/command.h"
 #include "focus/units.h"
-#if __has_include("focus/cli/run.h")  // focustool's command line as a call: focus.run
 #include "focus/cli/run.h"
-#endif
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/strutil.h>
@@ -296,7 +294,6 @@ void writeImage(py::handle image, const std::string& path, const py::kwargs& kwa
     runOnImage("write", "-o", image, py::none(), kwargs, {path}, /*returnsImage=*/false);
 }
 
-#if __has_include("focus/cli/run.h")
 /// focus.run(args, out=None, err=None): the focustool command line `args` (without the program's name) in this
 /// process, the GIL released; what it prints written to `out` and `err` (default sys.stdout, sys.stderr) once it
 /// returns. focustool's exit status: 0 done, 1 a command failed, 2 the command line does not parse.
@@ -313,7 +310,6 @@ int runCommandLine(const std::vector<std::string>& args, py::object out, py::obj
     (err.is_none() ? sys.attr("stderr") : err).attr("write")(errText.str());
     return status;
 }
-#endif
 
 }  // namespace
 
@@ -356,11 +352,19 @@ PYBIND11_MODULE(_focus, m)
     m.def("write", &writeImage, py::arg("image"), py::arg("path"),
           "Writes an image atomically, encoded for its file type, as focustool -o; keywords: -o's modifiers "
           "(type, colorspace), threads, colorconfig, channels (NumPy)");
-#if __has_include("focus/cli/run.h")
     m.def("run", &runCommandLine, py::arg("args"), py::arg("out") = py::none(), py::arg("err") = py::none(),
           "Runs a focustool command line (the arguments after the program's name) in this process; returns its "
           "exit status, writing what it prints to out and err (default sys.stdout, sys.stderr)");
-#endif
+    m.def(
+        "frames_of",
+        [](const std::vector<std::string>& args) {
+            std::string error;
+            std::vector<int> frames = focus::framesOf(args, &error);
+            if (!error.empty())
+                throw py::value_error(error);
+            return frames;
+        },
+        py::arg("args"), "The frame numbers a focustool command line runs (empty without a frame pattern)");
     for (const char* name : {"defocus", "refocus", "freqmap"})
         m.def(
             name,

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <ostream>
 
 namespace {
@@ -47,7 +48,7 @@ bool readInput(Session& s, const Modifiers& m, const Args& args)
     const std::string& path = args.at(0);
     int subimage = 0;
     std::string why;
-    if (!m.getInt("subimage", subimage, &why))
+    if (!m.getInt("subimage", subimage, 0, std::numeric_limits<int>::max(), &why))
         return s.fail("-i " + path + ": " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();
     if (!focus::readImage(path, *buf, &why, subimage, s.maxMemory_bytes))
@@ -201,7 +202,7 @@ CommandRegistrar writeCommand{
     Command{"-o", "FILE", 1, "Write the top image (atomically: temporary file, then rename)",
             {{"type", "pixel data type: half (EXR default), float, uint8, uint16"},
              {"colorspace", "encode for this colour space (as --tocolorspace)"}},
-            writeOutput}};
+            writeOutput, /*wholeFrame=*/false, /*writesFiles=*/true}};
 CommandRegistrar infoCommand{Command{"--info", "", 0, "Print the top image's size, channels and camera", {}, printInfo}};
 CommandRegistrar channelsCommand{Command{"--ch", "CHANNELS", 1,
                                          "Select, reorder, rename (R=full.Combined.R) or fill (A=1) channels", {},

@@ -3,7 +3,7 @@
     python3 -m focus.farm [--scheduler tcp://HOST:8786] [--chunk N] [--retries N] [--threads N] [--workers N]
                           -- FOCUSTOOL ARGUMENTS WITH A FRAME PATTERN
 
-The frames the arguments name (``--frames 1001-1100``, ``shot.####.exr``, ``shot.1001-1100#.exr``: what
+The frames the arguments name (``--frames 1001-1100``, ``shot.#.exr``, ``shot.1001-1100#.exr``: what
 ``focus.frames_of`` finds) are split into chunks of consecutive frames, one Dask task each. A task runs its frames
 one at a time through ``focus.run``, the focustool command line in the worker's own process (no shell, no new
 process), with ``--frames FRAME`` in front of the arguments; each frame's status and seconds are reported as it
@@ -30,9 +30,10 @@ class FramesFailed(Exception):
     """The frames of a chunk that failed: [(frame, message)]."""
 
 
-def _last_line(text):
-    lines = [line for line in text.splitlines() if line.strip()]
-    return lines[-1] if lines else ""
+def _first_error(text):
+    """The first error line of a run (the frame's own; the frames summary follows it)."""
+    lines = [line for line in text.splitlines() if line.strip() and "warning:" not in line]
+    return lines[0] if lines else ""
 
 
 def run_chunk(arguments, frames, topic):
@@ -47,7 +48,7 @@ def run_chunk(arguments, frames, topic):
         errors = io.StringIO()
         start = time.perf_counter()
         status = focus.run(["--frames", str(frame), *arguments], out=io.StringIO(), err=errors)
-        result = (frame, status, time.perf_counter() - start, _last_line(errors.getvalue()))
+        result = (frame, status, time.perf_counter() - start, _first_error(errors.getvalue()))
         worker.log_event(topic, (*result, worker.name))
         results.append(result)
         if status != 0:

@@ -14,9 +14,6 @@ import pytest
 import focus
 
 pytest.importorskip("distributed", reason="Dask's distributed (python3-distributed) is not installed")
-if not (hasattr(focus, "run") and hasattr(focus, "frames_of")):
-    pytest.skip("this focus module has no focus.run / focus.frames_of (focustool's command line library)",
-                allow_module_level=True)
 
 # The event loop Dask's client starts in a test's thread.
 pytestmark = pytest.mark.filterwarnings("ignore:make_current is deprecated:DeprecationWarning")
@@ -27,7 +24,7 @@ TIMEOUT_S = 180
 
 
 def shot_arguments(folder, frames=FRAMES):
-    return [str(folder / "in.####.exr"), LENS, "--defocus", "-o", str(folder / "out.####.exr"),
+    return [str(folder / "in.#.exr"), LENS, "--defocus", "-o", str(folder / "out.#.exr"),
             "--frames", f"1-{frames}"]
 
 
@@ -47,7 +44,7 @@ def shot(tmp_path_factory, run_focustool):
     serial = folder / "serial"
     serial.mkdir()
     arguments = shot_arguments(folder)
-    arguments[4] = str(serial / "out.####.exr")
+    arguments[4] = str(serial / "out.#.exr")
     assert focus.run(arguments) == 0
     return folder
 
@@ -60,7 +57,7 @@ def output_folder(shot, name):
 
 def farm_arguments(shot, folder, frames=FRAMES):
     arguments = shot_arguments(shot, frames)
-    arguments[4] = str(folder / "out.####.exr")
+    arguments[4] = str(folder / "out.#.exr")
     return arguments
 
 
@@ -92,7 +89,7 @@ def test_failed_frames_are_named_and_the_others_written(shot):
         source = shot / f"in.{frame:04d}.exr"
         (damaged / source.name).write_bytes(source.read_bytes()[:200] if frame == 3 else source.read_bytes())
     arguments = farm_arguments(shot, folder, frames=4)
-    arguments[0] = str(damaged / "in.####.exr")
+    arguments[0] = str(damaged / "in.#.exr")
     done = farm("--retries", "0", "--", *arguments)
     assert done.returncode == 1
     assert "3 frames done, 1 failed: 3" in done.stderr

@@ -114,7 +114,7 @@ def test_errors_carry_the_command_lines_message(tmp_path, run_focustool):
         focus.read(str(missing))
     assert printed == "focustool: " + str(raised.value)
     image = focus.read(str(SCENE))
-    with pytest.raises(RuntimeError, match="psf=bokeh is not one of"):
+    with pytest.raises(RuntimeError, match="psf=bokeh is not lommel"):
         focus.defocus(image, focus.Lens(**SCENE_LENS), psf="bokeh")
     with pytest.raises(ValueError, match="unknown keyword blade "):
         focus.defocus(image, focus.Lens(**SCENE_LENS), blade=6)

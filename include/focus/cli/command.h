@@ -20,18 +20,33 @@
 
 namespace focus {
 
+struct Scene;
+
 /// The `:key=value:key=value` part of `--cmd:key=value:key=value`.
 class Modifiers {
 public:
     /// Splits an argument such as "--defocus:psf=lommel:supersample=2" into its command ("--defocus") and
     /// modifiers. A key without '=' gets the value "1".
     static Modifiers parse(const std::string& argument, std::string* command);
+    /// As above into `modifiers`; false with *error naming the key when one is given twice, which is as
+    /// surely a mistake as an unknown key.
+    static bool parse(const std::string& argument, std::string* command, Modifiers& modifiers, std::string* error);
 
     bool has(const std::string& key) const { return values_.count(key) != 0; }
     std::string get(const std::string& key, const std::string& fallback = "") const;
     /// The value as a number; false with *error naming the key when it is not one.
     bool getNumber(const std::string& key, double& value, std::string* error) const;
     bool getInt(const std::string& key, int& value, std::string* error) const;
+    /// As getNumber() and getInt(), and within [least, most]; false with *error naming the key and the range.
+    bool getNumber(const std::string& key, double& value, double least, double most, std::string* error) const;
+    bool getInt(const std::string& key, int& value, int least, int most, std::string* error) const;
+    /// value ← true for 1, true or on, false for 0, false or off (left alone when the key is absent; a key
+    /// without '=' is 1); false with *error naming the key for anything else.
+    bool getFlag(const std::string& key, bool& value, std::string* error) const;
+    /// value ← the key's value when it is one of `choices` (left alone when absent); false with *error naming
+    /// the key and the choices otherwise.
+    bool getChoice(const std::string& key, const std::vector<std::string>& choices, std::string& value,
+                   std::string* error) const;
     /// values ← the comma-separated numbers of `key` (left alone when it is absent): exactly `count` of them,
     /// or with count 0 one or three (a grey or an RGB colour); false with *error naming the key otherwise.
     bool getNumbers(const std::string& key, size_t count, std::vector<double>& values, std::string* error) const;
@@ -58,6 +73,7 @@ public:
     Lens lens;
     bool lensGiven = false;
     std::optional<VolumeCamera> camera;        ///< --camera's pose and film, for the commands that render
+    std::shared_ptr<const Scene> scene;        ///< --scene's, for the --render commands after it
     std::shared_ptr<const ColorConfig> color;  ///< loaded lazily by colorConfig()
     std::string colorConfigPath;               ///< --colorconfig; empty = $OCIO or the shipped config
     std::string inputColorSpace;               ///< --iscolorspace: for the next input, then cleared
@@ -90,6 +106,9 @@ private:
     std::string error_;
 };
 
+/// The widest or tallest image a command makes (width=, height=, res=).
+constexpr int kMostImageSide_px = 65536;
+
 /// --lens's modifier for the value: "focal", "sensor", "fstop", "focus".
 const char* lensModifierFor(LensValue value);
 
@@ -105,6 +124,8 @@ struct Command {
     /// A pass over whole frames (defocus, refocus, render…): focustool then runs with glibc's heap tuned
     /// (tuned_heap.h), which such a pass's hundreds of MB repay, where a --lensinfo would only pay the restart.
     bool wholeFrame = false;
+    /// Its arguments are files it writes (-o, --makefog), not inputs: what --skipexisting compares.
+    bool writesFiles = false;
 };
 
 class CommandRegistry {
