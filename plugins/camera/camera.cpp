@@ -10,6 +10,7 @@
 
 #include <OpenImageIO/strutil.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -136,6 +137,10 @@ bool setLens(Session& s, const Modifiers& m, const std::optional<OIIO::ImageSpec
     if (!lensCommand)
         return s.fail("--camera: no --lens command to apply the modifiers");
     s.lens = lens;
+    for (focus::LensValue v : {focus::LensValue::FocalLength, focus::LensValue::FilmBack, focus::LensValue::FNumber,
+                               focus::LensValue::FocusDistance})
+        if (spec && std::find(lacking.begin(), lacking.end(), v) == lacking.end())
+            s.lensValuesGiven.insert(v);  // the header gave it
     return lensCommand->run(s, m, {});  // --lens reads only its own modifiers
 }
 
@@ -160,6 +165,7 @@ focus::CommandRegistrar cameraCommand{focus::Command{
      {"fstop", "as --lens: aperture number (default: the header's aperture)"},
      {"focus", "as --lens: focus distance, in scene units (default: the header's focus)"},
      {"model", "as --lens: fov or potmesil"},
+     {"fit", "as --lens: the image side sensor= spans: horizontal, vertical or auto"},
      {"coc", "as --lens: film-plane circle for the depth-of-field limits, mm"}},
     runCamera}};
 

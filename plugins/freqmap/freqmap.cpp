@@ -59,10 +59,9 @@ bool writePreview(focus::Session& s, const OIIO::ImageBuf& maps, const char* cha
 
 bool runFreqmap(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
-    if (!s.lensGiven)
-        return s.fail("--freqmap needs --lens:focal=…:fstop=…:focus=… first");
     focus::StackImage* top = s.top("--freqmap");
-    if (!top)
+    focus::Lens lens;
+    if (!top || !s.lensFor("--freqmap", *top, lens))
         return false;
     focus::FrequencyOptions options;
     focus::FrequencyStats stats;
@@ -71,7 +70,7 @@ bool runFreqmap(focus::Session& s, const focus::Modifiers& m, const std::vector<
     if (!readOptions(m, options, why))
         return s.fail("--freqmap: " + why);
     auto maps = std::make_shared<OIIO::ImageBuf>();
-    if (!focus::frequencyMaps(*maps, *top->buf, s.lens, options, {}, s.nthreads))
+    if (!focus::frequencyMaps(*maps, *top->buf, lens, options, {}, s.nthreads))
         return s.fail("--freqmap: " + maps->geterror());
     s.info(OIIO::Strutil::fmt::format("freqmap: {} grid pixels, {} silhouette pixels, {} occluders, {:.3f} s",
                                       stats.gridPoints, stats.silhouettes, stats.occluders, stats.seconds));

@@ -1,6 +1,9 @@
 // --lens sets the lens for the commands after it; --lensinfo prints its depth-of-field figures as JSON.
 #include "focus/cli/command.h"
+#include "focus/camera.h"
 #include "focus/lens.h"
+
+#include <OpenImageIO/strutil.h>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +18,8 @@ const std::vector<std::pair<std::string, std::string>> kLensModifiers = {
     {"fstop", "aperture number n (the lens diameter is focal/n)"},
     {"focus", "focus distance, in scene units"},
     {"units", "scene units of depth and focus: m (default), cm, mm, in, ft"},
-    {"sensor", "film-back width, mm (default 36)"},
+    {"sensor", "film back, mm, along the side fit= names (default 36)"},
+    {"fit", "the image side sensor= spans: horizontal (default), vertical, or auto (the larger, Blender's default)"},
     {"model", "circle of confusion: fov (default: the render's field of view is kept) or potmesil (eq. 9)"},
     {"coc", "film-plane circle (mm) for the depth-of-field limits; default: the paper's D/1000"},
 };
@@ -38,6 +42,10 @@ bool applyLensModifiers(const focus::Modifiers& m, focus::Lens& lens, std::strin
         || !applyNumber(m, "focus", focusInScene, why))
         return false;
     lens.focusDistance_mm = focus::sceneToMillimetres(lens, focusInScene);
+    std::string fit = focus::sensorFitName(lens.sensorFit);
+    if (!m.getChoice("fit", {"horizontal", "vertical", "auto"}, fit, &why))
+        return false;
+    lens.sensorFit = *focus::parseSensorFit(fit);
     std::string model;
     if (!m.getChoice("model", {"fov", "default", "potmesil"}, model, &why))
         return false;
@@ -59,6 +67,7 @@ nlohmann::json lensReport(const focus::Lens& lens)
     j["aperture_diameter_mm"] = lens.apertureDiameter_mm();
     j["focus_distance_mm"] = lens.focusDistance_mm;
     j["sensor_width_mm"] = lens.sensorWidth_mm;
+    j["sensor_fit"] = focus::sensorFitName(lens.sensorFit);
     j["units"] = focus::lengthUnitName(lens.sceneUnits);
     j["model"] = lens.cocModel == focus::CocModel::Potmesil ? "potmesil" : "fov";
     j["coc_criterion"] = lens.acceptableCoc_mm > 0 ? nlohmann::json(lens.acceptableCoc_mm) : nlohmann::json("D/1000");
@@ -79,6 +88,10 @@ focus::CommandRegistrar lensCommand{focus::Command{
         if (!applyLensModifiers(m, s.lens, why))
             return s.fail("--lens: " + why);
         s.lensGiven = true;
+        for (focus::LensValue v : {focus::LensValue::FocalLength, focus::LensValue::FilmBack, focus::LensValue::FNumber,
+                                   focus::LensValue::FocusDistance})
+            if (m.has(focus::lensModifierFor(v)))
+                s.lensValuesGiven.insert(v);
         s.info("lens: " + lensReport(s.lens).dump());
         return true;
     }}};
@@ -90,6 +103,13 @@ focus::CommandRegistrar lensInfoCommand{focus::Command{
         std::string why;
         if (!applyLensModifiers(m, lens, why))
             return s.fail("--lensinfo: " + why);
+        std::vector<std::string> missing;
+        for (focus::LensValue v : {focus::LensValue::FocalLength, focus::LensValue::FNumber,
+                                   focus::LensValue::FocusDistance})
+            if (!m.has(focus::lensModifierFor(v)) && !s.lensValuesGiven.count(v))
+                missing.push_back(focus::describeLensValue(v) + ": give :" + focus::lensModifierFor(v) + "=…");
+        if (!missing.empty())
+            return s.fail("--lensinfo: the lens has no " + OIIO::Strutil::join(missing, "; no "));
         s.out << lensReport(lens).dump() << "\n";
         return true;
     }}};

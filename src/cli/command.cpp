@@ -283,8 +283,30 @@ StackImage* Session::top(const std::string& command, size_t needed)
 bool Session::lensFor(const std::string& command, const StackImage& top, Lens& lens)
 {
     lens = this->lens;
-    if (lensGiven)
-        return true;
+    if (lensGiven) {
+        // What --lens left out comes from the header; what neither gives is refused, not a default.
+        Lens header = this->lens;
+        const std::vector<LensValue> headerLacks = applyHeaderCamera(top.buf->spec(), header);
+        std::vector<std::string> missing;
+        for (LensValue v : {LensValue::FocalLength, LensValue::FNumber, LensValue::FocusDistance}) {
+            if (lensValuesGiven.count(v))
+                continue;
+            if (std::find(headerLacks.begin(), headerLacks.end(), v) != headerLacks.end()) {
+                missing.push_back(describeLensValue(v) + ": give --lens:" + lensModifierFor(v) + "=…");
+                continue;
+            }
+            if (v == LensValue::FocalLength)
+                lens.focalLength_mm = header.focalLength_mm;
+            else if (v == LensValue::FNumber)
+                lens.fNumber = header.fNumber;
+            else
+                lens.focusDistance_mm = header.focusDistance_mm;
+        }
+        if (missing.empty())
+            return true;
+        return fail(command + ": the lens has no " + OIIO::Strutil::join(missing, "; no ") + " (nor has the header of "
+                    + top.name + ")");
+    }
     std::string why;
     if (lensFromHeader(top.buf->spec(), lens, &why))
         return true;

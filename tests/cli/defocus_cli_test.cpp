@@ -41,6 +41,52 @@ TEST(DefocusCli, NeedsALens)
     EXPECT_NE(r.err.find("--lens"), std::string::npos) << r.err;
 }
 
+TEST(DefocusCli, ALensValueNoneGaveIsRefusedNotDefaulted)
+{
+    // No focus in --lens and none in the sample scene's header: refused, naming it.
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--samplescene:width=16:height=8", "--lens:focal=35:fstop=2", "--defocus", "-o",
+                           dir + "/x.exr"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("focus distance"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("focus="), std::string::npos) << r.err;
+    EXPECT_FALSE(OIIO::Filesystem::exists(dir + "/x.exr"));
+    r = runFocustool({"--lensinfo:focal=55:fstop=5.6"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("focus distance"), std::string::npos) << r.err;
+    // The header of a refocused image holds its lens: --lens need only say what changes.
+    ASSERT_EQ(runFocustool({"--samplescene:width=16:height=8", "--lens:focal=35:fstop=2:focus=1.1", "--defocus", "-o",
+                            dir + "/a.exr"}).exitCode, 0);
+    r = runFocustool({dir + "/a.exr", "--lens:fstop=4", "--defocus", "-o", dir + "/b.exr", "-v"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NEAR(readBack(dir + "/b.exr").spec().get_float_attribute("FNumber"), 4.0f, 1e-6f);
+    EXPECT_NEAR(readBack(dir + "/b.exr").spec().get_float_attribute("focus"), 1.1f, 1e-6f);
+}
+
+TEST(DefocusCli, SensorFitAutoSpansAPortraitFramesHeight)
+{
+    // A portrait frame: auto (Blender's default) puts the 36 mm along its 24 px height, so it blurs as the
+    // horizontal fit with the film back 36 × 12 / 24 = 18 mm.
+    const std::string dir = scratchDir();
+    const std::vector<std::string> scene = {"--samplescene:width=12:height=24", "--ch", "R,G,B,A,Z"};
+    auto run = [&](const std::string& lens, const std::string& out) {
+        std::vector<std::string> args = scene;
+        for (const std::string& a : {lens, std::string("--defocus"), std::string("--ch"), std::string("R,G,B,A"),
+                                     std::string("-o:type=float"), dir + "/" + out})
+            args.push_back(a);
+        return runFocustool(args).exitCode;
+    };
+    ASSERT_EQ(run("--lens:focal=35:fstop=1.4:focus=0.5:sensor=36:fit=auto", "auto.exr"), 0);
+    ASSERT_EQ(run("--lens:focal=35:fstop=1.4:focus=0.5:sensor=18", "byhand.exr"), 0);
+    ASSERT_EQ(run("--lens:focal=35:fstop=1.4:focus=0.5:sensor=36", "width.exr"), 0);
+    const OIIO::ImageBuf fit = readBack(dir + "/auto.exr"), byHand = readBack(dir + "/byhand.exr"),
+                         width = readBack(dir + "/width.exr");
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(fit, byHand, 0.0f, 0.0f).maxerror, 0.0);
+    EXPECT_GT(OIIO::ImageBufAlgo::compare(fit, width, 0.0f, 0.0f).maxerror, 1e-3);
+    EXPECT_EQ(runFocustool({"--lensinfo:focal=35:fstop=2:focus=1:fit=sideways"}).exitCode, 1);
+}
+
 TEST(DefocusCli, MissingDepthChannelIsNamed)
 {
     const std::string dir = scratchDir();

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,6 +73,9 @@ public:
     std::vector<StackImage> stack;
     Lens lens;
     bool lensGiven = false;
+    /// The lens values --lens or --camera gave (a modifier, or the header --camera read): a refocus takes the
+    /// others from its image's header, and refuses, naming them, where that lacks them too — never a default.
+    std::set<LensValue> lensValuesGiven;
     std::optional<VolumeCamera> camera;        ///< --camera's pose and film, for the commands that render
     std::shared_ptr<const Scene> scene;        ///< --scene's, for the --render commands after it
     std::shared_ptr<const ColorConfig> color;  ///< loaded lazily by colorConfig()
