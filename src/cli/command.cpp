@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <dlfcn.h>
+#include <sys/stat.h>
 #include <iostream>
 #include <limits>
 #include <unistd.h>
@@ -345,16 +348,48 @@ const Command* CommandRegistry::find(const std::string& name) const
     return nullptr;
 }
 
+namespace {
+
+/// Why a plugin folder or file is not to be trusted, empty when it is: it must be owned by root or by the user
+/// running focustool and writable by no one else, or another user could put code of theirs in our process.
+std::string untrusted(const std::string& path)
+{
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0)
+        return std::string("cannot be examined: ") + std::strerror(errno);
+    if (st.st_uid != 0 && st.st_uid != geteuid())
+        return "is owned by another user (uid " + std::to_string(st.st_uid) + ")";
+    if (st.st_mode & (S_IWGRP | S_IWOTH))
+        return "is writable by its group or by others";
+    return "";
+}
+
+}  // namespace
+
 std::vector<std::string> loadPlugins(const std::string& searchPath, CommandRegistry& registry)
 {
     std::vector<std::string> problems;
     for (const std::string& dir : OIIO::Strutil::splits(searchPath, ":")) {
-        if (dir.empty() || !OIIO::Filesystem::is_directory(dir))
+        if (dir.empty())
             continue;
+        if (dir[0] != '/') {  // it would name a different folder wherever focustool is started
+            problems.push_back("skipping the FOCUS_PLUGIN_PATH entry '" + dir + "': not an absolute path");
+            continue;
+        }
+        if (!OIIO::Filesystem::is_directory(dir))
+            continue;
+        if (const std::string why = untrusted(dir); !why.empty()) {
+            problems.push_back("skipping the plugin folder " + dir + ": it " + why);
+            continue;
+        }
         std::vector<std::string> files;
         OIIO::Filesystem::get_directory_entries(dir, files, false, ".*\\.so$");
         std::sort(files.begin(), files.end());
         for (const std::string& file : files) {
+            if (const std::string why = untrusted(file); !why.empty()) {
+                problems.push_back("skipping the plugin " + file + ": it " + why);
+                continue;
+            }
             void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
             if (!handle) {
                 problems.push_back("cannot load plugin " + file + ": " + dlerror());

@@ -526,6 +526,15 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     return sequence.frames.empty() ? runInvocations(line, out, err) : runFrames(line, sequence, out, err);
 }
 
+bool needsPlugins(const std::vector<std::string>& args)
+{
+    CommandLine line;
+    OIIO::ArgParse ap;
+    std::string error;
+    const int status = parseLine(args, ap, line, error);
+    return args.empty() || line.help || (status == 2 && OIIO::Strutil::starts_with(error, "Invalid option"));
+}
+
 std::vector<int> framesOf(const std::vector<std::string>& args, std::string* error)
 {
     CommandLine line;

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
+#include <tuple>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -163,14 +166,81 @@ TEST(Focustool, ChannelSelectionRenamesAndFills)
     EXPECT_NE(r.err.find("nothere"), std::string::npos);
 }
 
+const std::string kPluginFile = std::string(FOCUS_TEST_PLUGIN_DIR) + "/focus_test_plugin.so";
+
+/// A folder of its own holding a copy of the test plugin, both with the given permissions.
+std::string pluginFolder(mode_t folderMode, mode_t fileMode)
+{
+    const std::string dir = scratchDir() + "/plugins";
+    std::string why;
+    EXPECT_TRUE(OIIO::Filesystem::create_directory(dir, why)) << why;
+    EXPECT_TRUE(OIIO::Filesystem::copy(kPluginFile, dir + "/hello.so", why)) << why;
+    EXPECT_EQ(chmod((dir + "/hello.so").c_str(), fileMode), 0);
+    EXPECT_EQ(chmod(dir.c_str(), folderMode), 0);
+    return dir;
+}
+
 TEST(Focustool, RunTimePluginFromPluginPath)
 {
     auto r = runFocustool({"--samplescene:width=4:height=4", "--hello:name=plugin"},
-                          {std::string("FOCUS_PLUGIN_PATH=") + FOCUS_TEST_PLUGIN_DIR});
+                          {"FOCUS_PLUGIN_PATH=" + pluginFolder(0755, 0755)});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(r.out, "hello plugin (1 on the stack)\n");
+    EXPECT_EQ(r.err, "");
     r = runFocustool({"--hello"});
     EXPECT_NE(r.exitCode, 0);  // not loaded without the path
+}
+
+TEST(Focustool, PluginsLoadOnceAndOnlyForACommandNoBuiltInProvides)
+{
+    const std::string plugins = pluginFolder(0755, 0755);
+    const std::string log = scratchDir() + "/loads.txt";
+    const std::vector<std::string> env{"FOCUS_PLUGIN_PATH=" + plugins, "FOCUS_TEST_PLUGIN_LOG=" + log};
+    auto loads = [&] {
+        const int n = lineCount(focus::test::fileContents(log));
+        OIIO::Filesystem::remove(log);
+        return n;
+    };
+    EXPECT_EQ(runFocustool({"--version"}, env).exitCode, 0);
+    EXPECT_EQ(runFocustool({"--lensinfo:focal=50:fstop=2:focus=3"}, env).exitCode, 0);
+    EXPECT_EQ(loads(), 0) << "loaded for built-in commands";
+    auto r = runFocustool({"--help"}, env);
+    EXPECT_NE(r.out.find("--hello"), std::string::npos) << "the help lists the plugins' commands";
+    EXPECT_EQ(loads(), 1);
+    // A whole-frame command runs focustool again with its heap tuned: the plugin is loaded in that run only.
+    r = runFocustool({"--samplescene:width=8:height=4", "--hello", "--lens:focal=50:fstop=2:focus=3", "--defocus"},
+                     env);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(loads(), 1);
+}
+
+TEST(Focustool, PluginPathSkipsRelativeEntriesWithAWarning)
+{
+    // The relative entry names the plugin's folder from where focustool starts, yet is not searched.
+    const std::string relative = std::filesystem::relative(pluginFolder(0755, 0755)).string();
+    ASSERT_FALSE(relative.empty());
+    ASSERT_NE(relative[0], '/');
+    const auto r = runFocustool({"--hello"}, {"FOCUS_PLUGIN_PATH=" + relative});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("focustool: warning: skipping the FOCUS_PLUGIN_PATH entry '" + relative
+                         + "': not an absolute path"),
+              std::string::npos)
+        << r.err;
+}
+
+TEST(Focustool, PluginsOthersCanWriteAreSkippedWithAWarning)
+{
+    for (const auto& [folderMode, fileMode, named] : std::vector<std::tuple<mode_t, mode_t, std::string>>{
+             {0755, 0666, "/hello.so: it is writable by its group or by others"},
+             {0755, 0775, "/hello.so: it is writable by its group or by others"},
+             {0777, 0755, "/plugins: it is writable by its group or by others"}}) {
+        const std::string plugins = pluginFolder(folderMode, fileMode);
+        const auto r = runFocustool({"--hello"}, {"FOCUS_PLUGIN_PATH=" + plugins});
+        EXPECT_EQ(r.exitCode, 2) << named << ": " << r.err;
+        EXPECT_NE(r.err.find("focustool: warning: skipping the plugin"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find(named), std::string::npos) << r.err;
+        chmod(plugins.c_str(), 0755);  // so the scratch folder can be removed
+    }
 }
 
 }  // namespace

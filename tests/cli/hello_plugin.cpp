@@ -1,7 +1,25 @@
-// A command module of the kind users drop on FOCUS_PLUGIN_PATH: it exports focus_register_plugin.
+// A command module of the kind users drop on FOCUS_PLUGIN_PATH: it exports focus_register_plugin. Each time it is
+// loaded it appends a line to the file FOCUS_TEST_PLUGIN_LOG names, if any, so a test can count the loads.
 #include "focus/cli/command.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <ostream>
+
+namespace {
+
+struct LoadLog {
+    LoadLog()
+    {
+        if (const char* path = std::getenv("FOCUS_TEST_PLUGIN_LOG"))
+            if (FILE* log = std::fopen(path, "a")) {
+                std::fputs("loaded\n", log);
+                std::fclose(log);
+            }
+    }
+} loadLog;
+
+}  // namespace
 
 extern "C" void focus_register_plugin(focus::CommandRegistry& registry)
 {

@@ -22,14 +22,6 @@ namespace {
 
 const std::vector<std::string> kReproducible = {"SOURCE_DATE_EPOCH=0"};
 
-std::string bytesOf(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 std::string frameName(const std::string& dir, const std::string& stem, int frame)
 {
     return OIIO::Strutil::fmt::format("{}/{}.{:04d}.exr", dir, stem, frame);
@@ -65,12 +57,12 @@ TEST(Sequence, AFrameIsTheSameBytesWholeInChunksOrAloneOnOneOrTwoThreads)
     defocus("chunk", {"--frames", "1-2"});
     defocus("chunk", {"--frames", "3-4", "--threads", "1"});
     for (int frame = 1; frame <= 4; ++frame) {
-        const std::string whole = bytesOf(frameName(dir, "whole", frame));
+        const std::string whole = focus::test::fileContents(frameName(dir, "whole", frame));
         ASSERT_FALSE(whole.empty()) << frame;
-        EXPECT_TRUE(whole == bytesOf(frameName(dir, "alone", frame))) << "frame " << frame << " alone differs";
-        EXPECT_TRUE(whole == bytesOf(frameName(dir, "chunk", frame))) << "frame " << frame << " in a chunk differs";
+        EXPECT_TRUE(whole == focus::test::fileContents(frameName(dir, "alone", frame))) << "frame " << frame << " alone differs";
+        EXPECT_TRUE(whole == focus::test::fileContents(frameName(dir, "chunk", frame))) << "frame " << frame << " in a chunk differs";
         if (frame > 1) {
-            EXPECT_FALSE(whole == bytesOf(frameName(dir, "whole", frame - 1))) << "the frames' inputs differ";
+            EXPECT_FALSE(whole == focus::test::fileContents(frameName(dir, "whole", frame - 1))) << "the frames' inputs differ";
         }
     }
 }
@@ -108,9 +100,9 @@ TEST(Sequence, APulledFrameIsTheLineWithTheValueAtThatFrame)
     ASSERT_EQ(r.exitCode, 0) << r.err;
     r = runFocustool({dir + "/in.0001.exr", lens + "2", "--defocus", "-o", dir + "/literal.exr"}, kReproducible);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    const std::string pulled = bytesOf(dir + "/pulled.1011.exr");
+    const std::string pulled = focus::test::fileContents(dir + "/pulled.1011.exr");
     EXPECT_FALSE(pulled.empty());
-    EXPECT_TRUE(pulled == bytesOf(dir + "/literal.exr"));
+    EXPECT_TRUE(pulled == focus::test::fileContents(dir + "/literal.exr"));
 }
 
 TEST(Sequence, AFailedFrameDoesNotStopTheOthersUnlessFailfast)

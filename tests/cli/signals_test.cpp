@@ -11,8 +11,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <fcntl.h>
-#include <fstream>
-#include <sstream>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
@@ -43,14 +41,6 @@ pid_t startFocustool(const std::vector<std::string>& args, int stdoutFd, const s
     return pid;
 }
 
-std::string slurp(const std::string& path)
-{
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
 /// Runs focustool with its stdout a pipe nobody reads any more; returns its wait status, its stderr in `err`.
 int runIntoClosedPipe(const std::vector<std::string>& args, std::string& err)
 {
@@ -62,7 +52,7 @@ int runIntoClosedPipe(const std::vector<std::string>& args, std::string& err)
     close(fds[1]);
     int status = 0;
     waitpid(pid, &status, 0);
-    err = slurp(errPath);
+    err = focus::test::fileContents(errPath);
     return status;
 }
 
@@ -89,7 +79,7 @@ TEST(Pipes, PrintingOntoAFullDiskFailsWithOneLine)
         const int status = std::system(command.c_str());
         ASSERT_TRUE(WIFEXITED(status)) << what;
         EXPECT_EQ(WEXITSTATUS(status), 1) << what;
-        const std::string err = slurp(errPath);
+        const std::string err = focus::test::fileContents(errPath);
         EXPECT_EQ(lineCount(err), 1) << err;
         EXPECT_NE(err.find("cannot be written: No space left on device"), std::string::npos) << what << ": " << err;
     }
@@ -112,7 +102,7 @@ TEST(Signals, StoppingSignalsRemoveTheOutputBeingWrittenAndEndByThatSignal)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             OIIO::Filesystem::get_directory_entries(outDir, entries);
         }
-        ASSERT_FALSE(entries.empty()) << "no write was seen to begin: " << slurp(dir + "/err.txt");
+        ASSERT_FALSE(entries.empty()) << "no write was seen to begin: " << focus::test::fileContents(dir + "/err.txt");
         kill(pid, signal);
         int status = 0;
         waitpid(pid, &status, 0);

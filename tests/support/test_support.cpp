@@ -27,15 +27,15 @@ std::string shellQuote(const std::string& s)
     }
     return q + "'";
 }
+}  // namespace
 
-std::string slurp(const std::string& path)
+std::string fileContents(const std::string& path)
 {
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
-}  // namespace
 
 std::string scratchDir()
 {
@@ -66,8 +66,8 @@ RunResult runFocustool(const std::vector<std::string>& args, const std::vector<s
     RunResult r;
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     r.timedOut = timeout_s > 0 && (r.exitCode == 124 || r.exitCode == 137);
-    r.out = slurp(dir + "/out.txt");
-    r.err = slurp(dir + "/err.txt");
+    r.out = fileContents(dir + "/out.txt");
+    r.err = fileContents(dir + "/err.txt");
     OIIO::Filesystem::remove_all(dir);
     return r;
 }

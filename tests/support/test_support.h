@@ -49,6 +49,9 @@ focus::Lens potmesilLens(double fNumber, double focus_mm);
 /// Lines in a tool's stderr.
 int lineCount(const std::string& s);
 
+/// The bytes of a file; empty when it cannot be read.
+std::string fileContents(const std::string& path);
+
 /// An image file read back as float; fails the test when it cannot be read. The image cache forgets the file,
 /// so a later run that rewrites it is read afresh.
 OIIO::ImageBuf readBack(const std::string& path);

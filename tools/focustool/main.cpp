@@ -52,12 +52,16 @@ int main(int argc, const char** argv)
 {
     installSignalHandlers();
     auto& registry = focus::CommandRegistry::global();
-    const char* pluginPath = std::getenv("FOCUS_PLUGIN_PATH");
-    const std::vector<std::string> pluginProblems =
-        pluginPath ? focus::loadPlugins(pluginPath, registry) : std::vector<std::string>{};
-    if (runsWholeFramePass(argc, argv, registry))  // before any warning: the run it starts prints them
+    // Decided on the built-in commands alone, before any module is loaded: so a module runs its code in the
+    // process that runs the line, once.
+    if (runsWholeFramePass(argc, argv, registry))
         focus::reexecWithTunedHeap(const_cast<char* const*>(argv));
-    for (const std::string& problem : pluginProblems)
-        std::cerr << "focustool: warning: " << problem << "\n";
-    return focus::runCommandLine(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    // Modules run their code when loaded, so only a line that asks for a command no built-in provides (or for
+    // the help, which lists them) loads them.
+    const char* pluginPath = std::getenv("FOCUS_PLUGIN_PATH");
+    if (pluginPath && focus::needsPlugins(args))
+        for (const std::string& problem : focus::loadPlugins(pluginPath, registry))
+            std::cerr << "focustool: warning: " << problem << "\n";
+    return focus::runCommandLine(args, std::cout, std::cerr);
 }

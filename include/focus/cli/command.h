@@ -148,7 +148,9 @@ struct CommandRegistrar {
 using RegisterPluginFn = void (*)(CommandRegistry&);
 constexpr const char* kRegisterPluginSymbol = "focus_register_plugin";
 
-/// Loads every *.so in the ':'-separated folders of `searchPath`; returns the one-line problems it met.
+/// Loads every *.so in the ':'-separated folders of `searchPath`; returns the one-line problems it met. Skips
+/// (each a problem) relative entries, and folders and files that are writable by their group or by others or
+/// owned by neither root nor the user running it.
 std::vector<std::string> loadPlugins(const std::string& searchPath, CommandRegistry& registry);
 
 }  // namespace focus

@@ -13,6 +13,10 @@ namespace focus {
 /// not parse. Plugins on FOCUS_PLUGIN_PATH are the caller's to load (focus::loadPlugins) before the call.
 int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// Whether the line needs the modules on FOCUS_PLUGIN_PATH: it names a command no registered command provides,
+/// or asks for the help (which lists every command), or is empty (which prints the help).
+bool needsPlugins(const std::vector<std::string>& args);
+
 /// The frames runCommandLine(args) would run, in order: --frames, else those its file names list
 /// ("shot.1001-1100#.exr"), else those whose files its first input pattern names. Empty when the line has no
 /// frame pattern, no @FILE value and no --frames (it runs once), and, with *error set, when it does not parse
