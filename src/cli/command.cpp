@@ -99,14 +99,23 @@ std::string rangeText(T least, T most)
     return OIIO::Strutil::fmt::format("in [{}, {}]", least, most);
 }
 
-template <class T>
-bool checkRange(const Modifiers& m, const std::string& key, T value, T least, T most, std::string* error)
+/// value ← the key's value as read(parsed) reads it, when it lies in [least, most]; left alone when the key is
+/// absent; false with *error naming the key and the range otherwise.
+template <class T, class Read>
+bool readInRange(const Modifiers& m, const std::string& key, T& value, T least, T most, std::string* error, Read read)
 {
-    if (value >= least && value <= most)
+    if (!m.has(key))
         return true;
-    if (error)
-        *error = "modifier " + key + "=" + m.get(key) + " must be " + rangeText(least, most);
-    return false;
+    T parsed = value;
+    if (!read(parsed))
+        return false;
+    if (!(parsed >= least && parsed <= most)) {
+        if (error)
+            *error = "modifier " + key + "=" + m.get(key) + " must be " + rangeText(least, most);
+        return false;
+    }
+    value = parsed;
+    return true;
 }
 
 }  // namespace
@@ -114,24 +123,13 @@ bool checkRange(const Modifiers& m, const std::string& key, T value, T least, T 
 bool Modifiers::getNumber(const std::string& key, double& value, double least, double most,
                           std::string* error) const
 {
-    double parsed = value;
-    if (!has(key))
-        return true;
-    if (!getNumber(key, parsed, error) || !checkRange(*this, key, parsed, least, most, error))
-        return false;
-    value = parsed;
-    return true;
+    return readInRange(*this, key, value, least, most, error,
+                       [&](double& parsed) { return getNumber(key, parsed, error); });
 }
 
 bool Modifiers::getInt(const std::string& key, int& value, int least, int most, std::string* error) const
 {
-    int parsed = value;
-    if (!has(key))
-        return true;
-    if (!getInt(key, parsed, error) || !checkRange(*this, key, parsed, least, most, error))
-        return false;
-    value = parsed;
-    return true;
+    return readInRange(*this, key, value, least, most, error, [&](int& parsed) { return getInt(key, parsed, error); });
 }
 
 bool Modifiers::getFlag(const std::string& key, bool& value, std::string* error) const
