@@ -222,6 +222,15 @@ py::object stackResult(focus::Session& session, const StackInput& input)
     return py::cast(std::move(*result));
 }
 
+/// The session's lens ← a focus.Lens: every value of it given, as a --lens naming them all would.
+void giveLens(focus::Session& session, const focus::Lens& lens)
+{
+    session.lens = lens;
+    session.lensGiven = true;
+    session.lensValuesGiven = {focus::LensValue::FocalLength, focus::LensValue::FilmBack, focus::LensValue::FNumber,
+                               focus::LensValue::FocusDistance};
+}
+
 /// Runs command `name` on `image` (on the stack) with `args`, the modifiers `kwargs`, and `lens` unless it is None
 /// (the image's header then, as the command line without --lens); the image the command leaves, when
 /// `returnsImage`, else None.
@@ -235,10 +244,8 @@ py::object runOnImage(const std::string& function, const std::string& name, py::
     const std::string word = commandLineWord(function, command, keywords, kImageKeywords);
     StackInput input = stackInput(image, channels);
     CommandCall call(session);
-    if (!lens.is_none()) {
-        call.session().lens = lens.cast<focus::Lens>();
-        call.session().lensGiven = true;
-    }
+    if (!lens.is_none())
+        giveLens(call.session(), lens.cast<focus::Lens>());
     call.session().stack.push_back(input.image);
     call.run(command, word, args);
     return returnsImage ? stackResult(call.session(), input) : py::none();
@@ -273,7 +280,7 @@ std::string lensRepr(const focus::Lens& lens)
 py::dict lensInfo(const focus::Lens& lens)
 {
     CommandCall call(SessionKeywords{});
-    call.session().lens = lens;
+    giveLens(call.session(), lens);
     call.run(builtIn("--lensinfo"), "--lensinfo", {}, /*badValue=*/true);
     return py::module_::import("json").attr("loads")(call.output());
 }
