@@ -13,6 +13,11 @@ namespace focus {
 /// its output and the work between beside the machine's other jobs.
 uint64_t defaultMaxMemory_bytes();
 
+/// "" when `needed_bytes` fits within `maxMemory_bytes` (0 = defaultMaxMemory_bytes()); else one line, "WHAT
+/// needs about N, more than the memory limit of M (--maxmem)". Every allocation an input or an option can make
+/// large is checked so before it is made.
+std::string memoryLimitProblem(const std::string& what, double needed_bytes, uint64_t maxMemory_bytes);
+
 /// Checks, before a pixel is decoded, that subimage `subimage` of `path` is a regular file OIIO can read, flat
 /// or deep, within `maxMemory_bytes` (0 = defaultMaxMemory_bytes()). An OpenEXR file (by name or magic number)
 /// is first parsed with OpenEXR's core library: its headers, and the leader of every chunk of the

@@ -8,6 +8,7 @@
 
 #include "focus/frequency.h"
 #include "focus/lens.h"
+#include "focus/non_finite.h"
 #include "focus/samples.h"
 
 namespace focus {
@@ -16,7 +17,12 @@ struct RefocusStats {
     long long image_samples = 0;  ///< radiance estimates: pixels (uniform) or importance-drawn points (adaptive)
     long long lens_rays = 0;      ///< thin-lens rays marched through the deep image
     double seconds = 0.0;         ///< wall time, the frequency maps included
+    long long nonFiniteSamples = 0;  ///< samples (flat: pixels) with NaN or infinite colour, fixed by nonFinite
 };
+
+/// The most lens rays a uniform refocus of one frame traces (pixels × spp): hours of work, past which a
+/// request is a mistake rather than a render.
+constexpr double kMostLensRays = 1e10;
 
 struct RefocusOptions {
     /// false: every pixel integrates `spp` stratified film-and-lens samples. true: §3.4's adaptive sampling.
@@ -56,6 +62,10 @@ struct RefocusOptions {
     double depthTolerance = 0.0;
     uint32_t seed = 0;
     SampleOptions samples;  ///< how the input's depth is read (a flat input is one point sample per pixel)
+    /// Samples whose colour holds NaN or infinity, which one ray would carry into its pixel and the frequency
+    /// maps into every pixel near it: dropped (their depth made unusable) or clamped, as defocus() sees them
+    /// (non_finite.h); RefocusStats::nonFiniteSamples counts them.
+    NonFinitePolicy nonFinite = NonFinitePolicy::Drop;
     RefocusStats* stats = nullptr;
 };
 
@@ -70,7 +80,8 @@ struct RefocusOptions {
 /// ray crossing a sloped surface can pass between the depths of two neighbouring pixels. Nothing is guessed:
 /// what the deep image holds is all the ray sees.
 ///
-/// Uniform: each output pixel is the mean of `spp` rays from correlated multi-jittered film points in the pixel
+/// First the samples with NaN or infinite colour are dropped or clamped (options.nonFinite). Uniform: at most
+/// kMostLensRays rays (pixels × spp), spp at most 1048576. Each output pixel is the mean of `spp` rays from correlated multi-jittered film points in the pixel
 /// and lens points on the disc. Adaptive: the frequency maps of deepSrc (frequencyMaps) give ρ, σ² and n per
 /// pixel; pixels draw max(densityScale·ρ, minDensity) image samples by a hierarchical (Bayer-ordered) threshold,
 /// those drawing any at least ⌊ρ⌋; a pixel's m samples are its value's estimate, m·⌈n/m⌉ rays over its area and

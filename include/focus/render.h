@@ -29,6 +29,7 @@ struct PinholeOptions {
     /// Rays per pixel along each axis: n×n jittered in their strata; 1 = one ray through the pixel centre.
     int supersample = 1;
     uint32_t seed = 0;  ///< the jitter's; each pixel draws from its own stream
+    uint64_t maxMemory_bytes = 0;  ///< what the image may take; 0 = defaultMaxMemory_bytes() (image_io.h)
     RenderStats* stats = nullptr;
 };
 
@@ -59,6 +60,7 @@ struct ThinLensOptions {
     /// samplesPerPixel more rays, from the pixel's centre through the same lens points — the integrand of the
     /// aperture integral, what Soler et al. 2009 §4.1 measure to validate a predicted lens variance.
     bool lensVariance = false;
+    uint64_t maxMemory_bytes = 0;  ///< as PinholeOptions
     RenderStats* stats = nullptr;
 };
 

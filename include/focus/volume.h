@@ -9,6 +9,7 @@
 // scene space, in the camera's scene units. ImageBufAlgo style: errors go to dst.errorfmt(), results never
 // depend on nthreads.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,12 +41,18 @@ struct FogVolume {
 };
 
 /// Reads the grids `names` of the VDB file `path`. Grids may have any linear transform with cubic voxels
-/// (index ↔ world is the grid's own). False with a one-line *error "PATH: what is wrong" (no such file or
-/// grid, the grids it has, a grid of the wrong type, a frustum transform).
-bool readFogVolume(const std::string& path, const FogGridNames& names, FogVolume& volume, std::string* error);
+/// (index ↔ world is the grid's own). The file is checked before OpenVDB reads it: a regular file whose
+/// header, metadata and grid descriptors agree with its length, whose grids' recorded size in memory fits
+/// `maxMemory_bytes` (0 = defaultMaxMemory_bytes()). False with a one-line *error "PATH: what is wrong" (no
+/// such file or grid, not a regular file, damaged, too large, the grids it has, a grid of the wrong type, a
+/// frustum transform).
+bool readFogVolume(const std::string& path, const FogGridNames& names, FogVolume& volume, std::string* error,
+                   uint64_t maxMemory_bytes = 0);
 
-/// names ← the names of the grids in the VDB file `path`, in file order, without reading their voxels.
-bool listFogGrids(const std::string& path, std::vector<std::string>& names, std::string* error);
+/// names ← the names of the grids in the VDB file `path`, in file order, without reading their voxels; the
+/// file is checked first as by readFogVolume.
+bool listFogGrids(const std::string& path, std::vector<std::string>& names, std::string* error,
+                  uint64_t maxMemory_bytes = 0);
 
 struct VolumeOptions {
     double densityScale = 1.0;   ///< σt = densityScale × density
@@ -56,7 +63,9 @@ struct VolumeOptions {
     Imath::V3d lightDirection{0.0, 1.0, -1.0};
     Imath::C3f lightIntensity{1.0f};
     Imath::C3f ambient{0.0f};    ///< light reaching every point of the fog unshadowed, as Scene::ambient
-    double step = 0.0;           ///< march step along a ray, scene units; 0 = half the density grid's voxel
+    /// March step along a ray, scene units; 0 = half the density grid's voxel. At least a sixteenth of the
+    /// voxel: the density is trilinear inside a voxel, so finer steps only cost time.
+    double step = 0.0;
     /// No deep sample's alpha exceeds this: steps are merged into a sample while its alpha stays below it and
     /// a denser step is split. 0.25 keeps 1 − alpha ≥ 0.75, where half floats still resolve it to 2⁻¹¹ (≈ 0.07%),
     /// so thick fog written as half neither saturates nor loses its transmittance.
@@ -64,12 +73,16 @@ struct VolumeOptions {
     /// No sample spans more depth than this (scene units), so a refocus sees thin fog at its several depths;
     /// 0 = 8 steps.
     double maxSampleThickness = 0.0;
+    /// What the image and its deep samples may take; 0 = defaultMaxMemory_bytes() (image_io.h).
+    uint64_t maxMemory_bytes = 0;
 };
 
 /// dst ← a deep image (R, G, B, A premultiplied, Z, ZBack) of `volume` through `camera`: volume samples
 /// (Z < ZBack, planar depths along the optical axis, scene units), sorted and non-overlapping, none with
 /// alpha above options.maxSampleAlpha; a pixel whose ray misses the fog has none. A ray stops once its
-/// transmittance falls below 1e-6. `roi` selects pixels of the full frame (default all); dst gets that data
+/// transmittance falls below 1e-6. The samples are held within options.maxMemory_bytes: a maxSampleAlpha that
+/// lets one pixel need more is refused before the march, and the march stops, failing, once the frame's
+/// samples would need more. `roi` selects pixels of the full frame (default all); dst gets that data
 /// window and the camera attributes of render.h, so deep_merge with renderDeep's output of the same camera
 /// lines up.
 bool volumeToDeep(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCamera& camera,

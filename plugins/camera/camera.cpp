@@ -136,8 +136,17 @@ bool setLens(Session& s, const Modifiers& m, const std::optional<OIIO::ImageSpec
     const focus::Command* lensCommand = focus::CommandRegistry::global().find("--lens");
     if (!lensCommand)
         return s.fail("--camera: no --lens command to apply the modifiers");
-    s.lens = lens;
-    return lensCommand->run(s, m, {});  // --lens reads only its own modifiers
+    // --lens reads only its own modifiers and checks them as it checks its own, but its error is --camera's.
+    Session lensSession(s.out, s.err);
+    lensSession.lens = lens;
+    lensSession.verbosity = s.verbosity;
+    if (!lensCommand->run(lensSession, m, {})) {
+        const std::string& why = lensSession.error();
+        return s.fail("--camera: " + (OIIO::Strutil::starts_with(why, "--lens: ") ? why.substr(8) : why));
+    }
+    s.lens = lensSession.lens;
+    s.lensGiven = lensSession.lensGiven;
+    return true;
 }
 
 bool runCamera(Session& s, const Modifiers& m, const std::vector<std::string>&)

@@ -46,7 +46,7 @@ bool pushPsfPlot(focus::Session& s, const focus::Modifiers& m, const std::vector
         || !m.getInt("width", width, &why) || !m.getInt("height", height, &why))
         return s.fail("--psfplot: " + why);
     auto buf = std::make_shared<OIIO::ImageBuf>();
-    if (!focus::plotLommelProfiles(*buf, u, vmax, width, height))
+    if (!focus::plotLommelProfiles(*buf, u, vmax, width, height, s.maxMemory_bytes))
         return s.fail("--psfplot: " + buf->geterror());
     s.stack.push_back({buf, "psfplot"});
     return true;
@@ -54,10 +54,10 @@ bool pushPsfPlot(focus::Session& s, const focus::Modifiers& m, const std::vector
 
 focus::CommandRegistrar psfPlotCommand{focus::Command{
     "--psfplot", "", 0, "Push a plot of the diffraction pattern I(u,v)/I0 against v, one curve per u (Fig. 7)",
-    {{"u", "comma-separated defocus values u (default 0,pi,2pi,...,6pi)"},
-     {"vmax", "right end of the v axis (default 6pi = 18.85)"},
-     {"width", "pixels (default 800)"},
-     {"height", "pixels (default 500)"}},
+    {{"u", "comma-separated defocus values u, 1 to 32 of them (default 0,pi,2pi,...,6pi)"},
+     {"vmax", "right end of the v axis, in (0, 1000] (default 6pi = 18.85)"},
+     {"width", "pixels, at most 16384 (default 800)"},
+     {"height", "pixels, at most 16384 (default 500)"}},
     pushPsfPlot}};
 
 }  // namespace

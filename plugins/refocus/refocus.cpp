@@ -9,13 +9,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"adaptive", "0 = uniform stratified lens sampling at every pixel (default), 1 = Soler et al. 2009 §3.4"},
-    {"spp", "adaptive=0: lens rays per pixel (default 64)"},
+    {"spp", "adaptive=0: lens rays per pixel, 1–1048576 (default 64; pixels × spp at most 1e10)"},
     {"quality", "adaptive=1: k of eq. 6, n = k·(σ²)^(1/1.5) rays per pixel, shared by its image samples (default 1000)"},
-    {"neighbours", "adaptive=1: samples each pixel's reconstruction weighs (default 8; twice as many where sparse)"},
+    {"neighbours", "adaptive=1: samples each pixel's reconstruction weighs, 1–1024 (default 8; twice as many where "
+                   "sparse)"},
     {"mindensity", "adaptive=1: the least image samples per square pixel (default 0.25; 1: every pixel its own)"},
     {"densityscale", "adaptive=1: ρ scaled by this, 0–1, before mindensity (default 1; lower shares more rays, "
                      "the check and each sampled pixel's ⌊ρ⌋ strata keeping edges and texture)"},
@@ -25,11 +28,13 @@ const std::vector<std::pair<std::string, std::string>> kRefocusModifiers = {
     {"refine", "adaptive=1: 1 = n by the pilot's measured variance, the prediction/16 a floor (default); 0 = as predicted"},
     {"grid", "adaptive=1: the estimator's grid spacing, px (default 4)"},
     {"ns", "adaptive=1: most image samples per square pixel, N_s (default 4)"},
-    {"nl", "adaptive=1: the most n of eq. 6, N_l (default 2500)"},
+    {"nl", "adaptive=1: the most n of eq. 6, N_l, 1–1048576 (default 2500)"},
     {"spectrum", "adaptive=1: the estimator's frequency samples per spectrum (default 256)"},
     {"tolerance", "a point sample's depth half-thickness relative to its depth (default ½·tan 75° / f_px)"},
     {"seed", "the sample patterns' seed (default 0)"},
     {"z", "depth channel of a flat input (default Z, else depth.Z)"},
+    {"nonfinite", "samples with NaN/Inf colour: drop (default; they are not seen) or clamp (NaN -> 0, Inf -> the "
+                  "channel's largest finite value)"},
 };
 
 bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std::string& why)
@@ -53,7 +58,15 @@ bool readOptions(const focus::Modifiers& m, focus::RefocusOptions& options, std:
     options.refine = refine != 0;
     options.checkReconstruction = check != 0;
     options.seed = uint32_t(seed);
-    return ok;
+    if (!ok)
+        return false;
+    const std::optional<focus::NonFinitePolicy> policy = focus::parseNonFinitePolicy(m.get("nonfinite", "drop"));
+    if (!policy) {
+        why = "nonfinite=" + m.get("nonfinite") + " is not drop or clamp";
+        return false;
+    }
+    options.nonFinite = *policy;
+    return true;
 }
 
 bool runRefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
@@ -75,6 +88,10 @@ bool runRefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<
         return s.fail("--refocus " + top->name + ": " + result->geterror());
     s.info(OIIO::Strutil::fmt::format("refocus: {} image samples, {} lens rays, {:.3f} s", stats.image_samples,
                                       stats.lens_rays, stats.seconds));
+    if (stats.nonFiniteSamples > 0)
+        s.warn(OIIO::Strutil::fmt::format("--refocus: {} {} samples with NaN or infinite colour",
+                                          options.nonFinite == focus::NonFinitePolicy::Drop ? "dropped" : "clamped",
+                                          stats.nonFiniteSamples));
     if (s.stats)
         s.out << nlohmann::json{{"command", "--refocus"},
                                 {"adaptive", options.adaptive},

@@ -7,6 +7,7 @@ namespace {
 bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
     focus::SampleSceneOptions opt;
+    opt.maxMemory_bytes = s.maxMemory_bytes;
     std::string why;
     if (!m.getInt("width", opt.width, &why) || !m.getInt("height", opt.height, &why)
         || !m.getInt("supersample", opt.supersample, &why) || !m.getNumber("focal", opt.focalLength_mm, &why)
@@ -23,7 +24,8 @@ focus::CommandRegistrar sampleSceneCommand{focus::Command{
     "--samplescene", "", 0, "Push the bundled procedural RGBA+Z+id scene (spheres, floor, wall lights; depth in m)",
     {{"width", "pixels (default 960)"},
      {"height", "pixels (default 540)"},
-     {"supersample", "colour samples per pixel along each axis (default 2)"},
+     {"supersample", "colour samples per pixel along each axis, 1–16 (default 2; width × height × supersample² at "
+                     "most 2^30)"},
      {"focal", "pinhole focal length, mm (default 35)"},
      {"sensor", "film-back width, mm (default 36)"}},
     pushSampleScene}};

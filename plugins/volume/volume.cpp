@@ -37,10 +37,11 @@ bool isVdbFile(const std::string& path)
 }
 
 /// names ← the grids modifiers name; emission and Cd by default when the file has them.
-bool gridNames(const Modifiers& m, const std::string& path, focus::FogGridNames& names, std::string& why)
+bool gridNames(const Modifiers& m, const std::string& path, uint64_t maxMemory_bytes, focus::FogGridNames& names,
+               std::string& why)
 {
     std::vector<std::string> inFile;
-    if (!focus::listFogGrids(path, inFile, &why))
+    if (!focus::listFogGrids(path, inFile, &why, maxMemory_bytes))
         return false;
     auto fallback = [&](const char* name) {
         return std::find(inFile.begin(), inFile.end(), name) != inFile.end() ? std::string(name) : std::string();
@@ -84,9 +85,11 @@ bool vdbDeep(Session& s, const Modifiers& m, const Args&)
     focus::FogVolume volume;
     focus::VolumeOptions options;
     std::string why;
-    if (!gridNames(m, path, names, why) || !focus::readFogVolume(path, names, volume, &why)
+    if (!gridNames(m, path, s.maxMemory_bytes, names, why)
+        || !focus::readFogVolume(path, names, volume, &why, s.maxMemory_bytes)
         || !getVolumeOptions(m, options, why))
         return s.fail("--vdbdeep: " + why);
+    options.maxMemory_bytes = s.maxMemory_bytes;
     auto image = std::make_shared<OIIO::ImageBuf>();
     if (!focus::volumeToDeep(*image, volume, *camera, options, {}, s.nthreads))
         return s.fail("--vdbdeep: " + path + ": " + image->geterror());

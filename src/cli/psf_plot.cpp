@@ -6,7 +6,9 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/strutil.h>
 
+#include "io/allocation.h"
 #include "io/srgb.h"
+#include "focus/image_io.h"
 #include "focus/lommel.h"
 
 namespace focus {
@@ -17,6 +19,11 @@ constexpr int kMarginLeft = 48, kMarginRight = 20, kMarginTop = 24, kMarginBotto
 constexpr int kMinPlotSide = 16;
 constexpr int kFontSize = 14;
 constexpr double kIntensityTick = 0.2;
+/// The ranges a plot is drawn for: a grid line and a label every π of v, a legend line and a curve per u, and
+/// the cost of a plot's pixels and curves (width × curves Lommel intensities) kept to moments.
+constexpr int kLargestPlotSide = 16384;
+constexpr double kLargestVmax = 1000.0;
+constexpr size_t kMostCurves = 32;
 
 /// Colours are written in linear light, like every image on the stack: writing the plot to PNG encodes it to
 /// sRGB again, so the palette below is given in sRGB and decoded once.
@@ -60,37 +67,46 @@ void drawCurve(OIIO::ImageBuf& dst, const LommelPlotLayout& layout, double u, co
     }
 }
 
-/// Labels and legend, drawn only when OIIO finds a font: the plot is complete without them. OIIO's default
-/// font is often not installed where DejaVu (Debian's default) is.
+/// A text anchored at (x, y), left out where the anchor lies outside the image: OIIO 2.4 aborts on an assertion
+/// when a text misses the image altogether (a legend longer than the plot is tall).
+void drawText(OIIO::ImageBuf& dst, int x, int y, const std::string& text, const char* font,
+              const std::vector<float>& colour, OIIO::ImageBufAlgo::TextAlignX alignX = OIIO::ImageBufAlgo::TextAlignX::Left,
+              OIIO::ImageBufAlgo::TextAlignY alignY = OIIO::ImageBufAlgo::TextAlignY::Baseline)
+{
+    if (dst.roi().contains(x, y))
+        OIIO::ImageBufAlgo::render_text(dst, x, y, text, kFontSize, font, colour, alignX, alignY);
+}
+
+/// The first font OIIO finds: its default, often not installed, then DejaVu (Debian's default); nullptr for none.
+const char* findFont()
+{
+    for (const char* candidate : {"", "DejaVuSans"}) {
+        if (OIIO::ImageBufAlgo::text_size("v", kFontSize, candidate).defined())
+            return candidate;
+        OIIO::geterror();  // clear it: a missing font is not a failed plot
+    }
+    return nullptr;
+}
+
+/// Labels and legend, drawn only when OIIO finds a font: the plot is complete without them.
 void drawLabels(OIIO::ImageBuf& dst, const LommelPlotLayout& layout, const std::vector<double>& u)
 {
     namespace IBA = OIIO::ImageBufAlgo;
     const int textRow = layout.bottom + 4 + kFontSize;
-    const char* font = nullptr;
-    for (const char* candidate : {"", "DejaVuSans"}) {
-        if (IBA::render_text(dst, layout.column(0.5 * layout.vmax), textRow + kFontSize, "v", kFontSize, candidate,
-                             kAxis, IBA::TextAlignX::Center)) {
-            font = candidate;
-            break;
-        }
-        dst.geterror();  // clear it: a missing font is not a failed plot
-    }
+    const char* font = findFont();
     if (!font)
         return;
+    drawText(dst, layout.column(0.5 * layout.vmax), textRow + kFontSize, "v", font, kAxis, IBA::TextAlignX::Center);
     for (int k = 1; k * kPi <= layout.vmax; ++k)
-        IBA::render_text(dst, layout.column(k * kPi), textRow,
-                         k == 1 ? std::string("pi") : OIIO::Strutil::sprintf("%dpi", k), kFontSize, font, kAxis,
-                         IBA::TextAlignX::Center);
+        drawText(dst, layout.column(k * kPi), textRow, k == 1 ? std::string("pi") : OIIO::Strutil::sprintf("%dpi", k),
+                 font, kAxis, IBA::TextAlignX::Center);
     for (int k = 0; k * kIntensityTick <= 1.0 + 1e-9; ++k)
-        IBA::render_text(dst, layout.left - 6, layout.row(k * kIntensityTick),
-                         OIIO::Strutil::sprintf("%.1f", k * kIntensityTick), kFontSize, font, kAxis,
-                         IBA::TextAlignX::Right, IBA::TextAlignY::Center);
-    IBA::render_text(dst, layout.left, layout.top - 8, "I(u,v) / I0", kFontSize, font, kAxis);
-    for (size_t i = 0; i < u.size(); ++i) {
-        const int y = layout.top + kFontSize * int(i + 1);
-        IBA::render_text(dst, layout.right - 4, y, OIIO::Strutil::sprintf("u = %.4g", u[i]), kFontSize, font,
-                         lommelPlotColour(i), IBA::TextAlignX::Right);
-    }
+        drawText(dst, layout.left - 6, layout.row(k * kIntensityTick), OIIO::Strutil::sprintf("%.1f", k * kIntensityTick),
+                 font, kAxis, IBA::TextAlignX::Right, IBA::TextAlignY::Center);
+    drawText(dst, layout.left, layout.top - 8, "I(u,v) / I0", font, kAxis);
+    for (size_t i = 0; i < u.size(); ++i)
+        drawText(dst, layout.right - 4, layout.top + kFontSize * int(i + 1), OIIO::Strutil::sprintf("u = %.4g", u[i]),
+                 font, lommelPlotColour(i), IBA::TextAlignX::Right);
 }
 
 }  // namespace
@@ -125,27 +141,48 @@ std::vector<float> lommelPlotColour(size_t index)
     return linearFromSrgb(c[0], c[1], c[2]);
 }
 
-bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height)
+namespace {
+
+/// Why a plot of these cannot be drawn; "" when it can.
+std::string plotProblem(const std::vector<double>& u, double vmax, int width, int height, uint64_t maxMemory_bytes)
 {
     const LommelPlotLayout layout = lommelPlotLayout(width, height, vmax);
-    if (layout.right - layout.left < kMinPlotSide || layout.bottom - layout.top < kMinPlotSide) {
-        dst.errorfmt("plotLommelProfiles: a {}x{} image leaves no room for the plot", width, height);
+    if (layout.right - layout.left < kMinPlotSide || layout.bottom - layout.top < kMinPlotSide)
+        return OIIO::Strutil::fmt::format("a {}x{} image leaves no room for the plot", width, height);
+    if (width > kLargestPlotSide || height > kLargestPlotSide)
+        return OIIO::Strutil::fmt::format("a {}x{} plot is larger than {} pixels a side", width, height,
+                                          kLargestPlotSide);
+    if (!(vmax > 0.0 && vmax <= kLargestVmax))
+        return OIIO::Strutil::fmt::format("vmax={} must lie in (0, {}]", vmax, kLargestVmax);
+    if (u.empty() || u.size() > kMostCurves)
+        return OIIO::Strutil::fmt::format("{} values of u: a plot holds 1 to {} curves", u.size(), kMostCurves);
+    if (!std::all_of(u.begin(), u.end(), [](double x) { return std::isfinite(x); }))
+        return "every u must be a finite number";
+    return memoryLimitProblem(OIIO::Strutil::fmt::format("a {}x{} plot", width, height),
+                              double(width) * height * 3 * sizeof(float), maxMemory_bytes);
+}
+
+}  // namespace
+
+bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height,
+                        uint64_t maxMemory_bytes)
+{
+    if (const std::string problem = plotProblem(u, vmax, width, height, maxMemory_bytes); !problem.empty()) {
+        dst.errorfmt("plotLommelProfiles: {}", problem);
         return false;
     }
-    if (!(vmax > 0.0) || !std::isfinite(vmax)) {
-        dst.errorfmt("plotLommelProfiles: vmax={} must be positive", vmax);
+    const LommelPlotLayout layout = lommelPlotLayout(width, height, vmax);
+    OIIO::ImageBuf plot(OIIO::ImageSpec(width, height, 3, OIIO::TypeFloat));
+    if (const std::string problem = detail::allocationProblem(plot); !problem.empty()) {
+        dst.errorfmt("plotLommelProfiles: {}", problem);
         return false;
     }
-    if (u.empty()) {
-        dst.errorfmt("plotLommelProfiles: no u to plot");
-        return false;
-    }
-    dst.reset(OIIO::ImageSpec(width, height, 3, OIIO::TypeFloat));
-    OIIO::ImageBufAlgo::fill(dst, kWhite);
-    drawAxes(dst, layout);
+    OIIO::ImageBufAlgo::fill(plot, kWhite);
+    drawAxes(plot, layout);
     for (size_t i = 0; i < u.size(); ++i)
-        drawCurve(dst, layout, u[i], lommelPlotColour(i));
-    drawLabels(dst, layout, u);
+        drawCurve(plot, layout, u[i], lommelPlotColour(i));
+    drawLabels(plot, layout, u);
+    dst = std::move(plot);
     return true;
 }
 

@@ -1,11 +1,16 @@
 #include "focus/cli/sample_scene.h"
 
 #include <OpenImageIO/imagebufalgo_util.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "focus/image_io.h"
+#include "io/allocation.h"
 
 namespace focus {
 
@@ -38,6 +43,9 @@ const std::array<Sphere, 3> kSpheres = {{
     {{0.95, 0.10, 4.2}, 0.45, {0.15, 0.25, 0.75}, {0.70, 0.80, 0.95}},
 }};
 constexpr double kFloorY = -0.35;
+/// The most colour samples per pixel along each axis, and in a frame: bounds on the time a scene takes.
+constexpr int kMostSupersample = 16;
+constexpr double kMostColourSamples = double(1 << 30);
 constexpr double kWallZ = 6.0;
 const Vec3 kLightDir = normalize({-0.4, 0.8, -0.45});  // towards the light
 
@@ -120,13 +128,27 @@ std::array<double, 3> shade(const Hit& hit)
     return {albedo[0] * light + emission[0], albedo[1] * light + emission[1], albedo[2] * light + emission[2]};
 }
 
+/// Why `opt` makes no image in bounded time and memory; "" when it does.
+std::string sceneProblem(const SampleSceneOptions& opt)
+{
+    if (opt.width < 1 || opt.height < 1 || !(opt.focalLength_mm > 0) || !(opt.sensorWidth_mm > 0))
+        return "size, focal length and film back must be positive";
+    if (opt.supersample < 1 || opt.supersample > kMostSupersample)
+        return OIIO::Strutil::fmt::format("supersample={} must lie in 1–{}", opt.supersample, kMostSupersample);
+    const double pixels = double(opt.width) * opt.height;
+    if (const double samples = pixels * opt.supersample * opt.supersample; samples > kMostColourSamples)
+        return OIIO::Strutil::fmt::format("{}x{} pixels at supersample={} are {:.3g} colour samples, more than {:.3g}",
+                                          opt.width, opt.height, opt.supersample, samples, kMostColourSamples);
+    return memoryLimitProblem(OIIO::Strutil::fmt::format("a {}x{} image", opt.width, opt.height),
+                              pixels * 6 * sizeof(float), opt.maxMemory_bytes);
+}
+
 }  // namespace
 
 bool renderSampleScene(OIIO::ImageBuf& dst, const SampleSceneOptions& opt, int nthreads)
 {
-    if (opt.width < 1 || opt.height < 1 || opt.supersample < 1 || !(opt.focalLength_mm > 0)
-        || !(opt.sensorWidth_mm > 0)) {
-        dst.errorfmt("renderSampleScene: size, supersample, focal length and film back must be positive");
+    if (const std::string problem = sceneProblem(opt); !problem.empty()) {
+        dst.errorfmt("renderSampleScene: {}", problem);
         return false;
     }
     OIIO::ImageSpec spec(opt.width, opt.height, 6, OIIO::TypeFloat);
@@ -135,10 +157,14 @@ bool renderSampleScene(OIIO::ImageBuf& dst, const SampleSceneOptions& opt, int n
     spec.z_channel = 4;
     spec.attribute("focalLength", float(opt.focalLength_mm));
     spec.attribute("focus:sensorWidth", float(opt.sensorWidth_mm));
-    dst.reset(spec);
+    OIIO::ImageBuf image(spec);
+    if (const std::string problem = detail::allocationProblem(image); !problem.empty()) {
+        dst.errorfmt("renderSampleScene: {}", problem);
+        return false;
+    }
     const double f_px = opt.focalLength_mm * opt.width / opt.sensorWidth_mm;
     const int n = opt.supersample;
-    OIIO::ImageBufAlgo::parallel_image(dst.roi(), nthreads, [&](OIIO::ROI roi) {
+    OIIO::ImageBufAlgo::parallel_image(image.roi(), nthreads, [&](OIIO::ROI roi) {
         for (int y = roi.ybegin; y < roi.yend; ++y)
             for (int x = roi.xbegin; x < roi.xend; ++x) {
                 std::array<double, 3> rgb{0, 0, 0};
@@ -154,9 +180,10 @@ bool renderSampleScene(OIIO::ImageBuf& dst, const SampleSceneOptions& opt, int n
                 const Hit hit = intersect(centre);
                 const float pixel[6] = {float(rgb[0]), float(rgb[1]), float(rgb[2]), 1.0f,
                                         float(hit.point.z), float(hit.id)};
-                dst.setpixel(x, y, pixel, 6);
+                image.setpixel(x, y, pixel, 6);
             }
     });
+    dst = std::move(image);
     return true;
 }
 

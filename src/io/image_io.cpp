@@ -7,13 +7,11 @@
 #include <OpenImageIO/sysutil.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <csignal>
-#include <cstring>
-#include <sys/stat.h>
-#include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "io/exr_inspect.h"
+#include "io/input_file.h"
+#include "io/vdb_inspect.h"
 
 namespace focus {
 
@@ -21,6 +19,16 @@ uint64_t defaultMaxMemory_bytes()
 {
     const uint64_t physical = OIIO::Sysutil::physical_memory();
     return physical > 0 ? physical / 2 : uint64_t(4) << 30;
+}
+
+std::string memoryLimitProblem(const std::string& what, double needed_bytes, uint64_t maxMemory_bytes)
+{
+    const uint64_t limit = maxMemory_bytes > 0 ? maxMemory_bytes : defaultMaxMemory_bytes();
+    if (needed_bytes <= double(limit))
+        return "";
+    return OIIO::Strutil::fmt::format("{} needs about {}, more than the memory limit of {} (--maxmem)", what,
+                                      OIIO::Strutil::memformat(int64_t(std::min(needed_bytes, 9e18))),
+                                      OIIO::Strutil::memformat(int64_t(limit)));
 }
 
 namespace {
@@ -47,14 +55,13 @@ double readMemory_bytes(bool deep, int64_t width, int64_t height, int channels, 
 bool checkMemory(double needed_bytes, uint64_t maxMemory_bytes, int64_t width, int64_t height, int channels,
                  std::string* error)
 {
-    if (needed_bytes <= double(maxMemory_bytes))
-        return true;
-    if (error)
-        *error = OIIO::Strutil::fmt::format(
-            "reading it ({} x {}, {} channel{}) needs about {}, more than the memory limit of {} (--maxmem)", width,
-            height, channels, channels == 1 ? "" : "s", OIIO::Strutil::memformat(int64_t(std::min(needed_bytes, 9e18))),
-            OIIO::Strutil::memformat(int64_t(maxMemory_bytes)));
-    return false;
+    const std::string problem = memoryLimitProblem(
+        OIIO::Strutil::fmt::format("reading it ({} x {}, {} channel{})", width, height, channels,
+                                   channels == 1 ? "" : "s"),
+        needed_bytes, maxMemory_bytes);
+    if (!problem.empty() && error)
+        *error = problem;
+    return problem.empty();
 }
 
 bool isExrByName(const std::string& path) { return OIIO::Strutil::iends_with(path, ".exr"); }
@@ -102,16 +109,16 @@ bool readSpec(const std::string& path, int subimage, bool exr, OIIO::ImageSpec& 
 bool checkImageFile(const std::string& path, int subimage, uint64_t maxMemory_bytes, std::string* error,
                     OIIO::ImageSpec* spec)
 {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0)
-        return failWith(path, errno == ENOENT ? "no such file" : std::strerror(errno), error);
-    if (!S_ISREG(st.st_mode))  // a folder, a pipe or a device could block or never end
-        return failWith(path, S_ISDIR(st.st_mode) ? "is a folder, not an image file" : "is not a regular file", error);
+    if (const std::string problem = detail::inputFileProblem(path, "an image file"); !problem.empty())
+        return failWith(path, problem, error);
     const uint64_t limit = maxMemory_bytes > 0 ? maxMemory_bytes : defaultMaxMemory_bytes();
     const bool exr = isExrByName(path) || detail::hasExrMagic(path);
     std::string why;
     if (exr && !checkExr(path, subimage, limit, &why))
         return failWith(path, why, error);
+    if (!exr && detail::isVdbFile(path))  // OIIO reads VDB files through OpenVDB, as --vdbdeep does
+        if (const std::string problem = detail::vdbFileProblem(path, limit); !problem.empty())
+            return failWith(path, problem, error);
     OIIO::ImageSpec read;
     if (!readSpec(path, subimage, exr, read, &why))
         return failWith(path, why, error);
@@ -142,66 +149,126 @@ bool readImage(const std::string& path, OIIO::ImageBuf& dst, std::string* error,
 
 namespace {
 
-/// The temporary file being written, where a signal handler can reach it without allocating. One at a time:
-/// focustool writes its outputs in turn.
-char g_unfinished[4096];
-volatile std::sig_atomic_t g_hasUnfinished = 0;
-
-void markUnfinished(const std::string& tmp)
+/// The output ImageBuf::write would open for `path`, or why there is none: the format goes by the extension.
+std::unique_ptr<OIIO::ImageOutput> createOutput(const std::string& path, std::string& why)
 {
-    if (tmp.size() >= sizeof(g_unfinished))
-        return;
-    std::memcpy(g_unfinished, tmp.c_str(), tmp.size() + 1);
-    g_hasUnfinished = 1;
+    const std::string extension = OIIO::Filesystem::extension(path);
+    if (extension.size() < 2) {
+        why = "has no extension to choose the file format by (.exr, .png, .jpg, .tif, ...)";
+        return nullptr;
+    }
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) {
+        OIIO::geterror();  // OIIO's own words are a paragraph; the line says it plainly
+        why = "unknown output format '" + extension + "'";
+    }
+    return out;
 }
 
-void removeTemporary(const std::string& tmp)
+/// The pixel type a format stores when `requested` is asked for: it takes the nearest it holds. Found by
+/// writing one pixel to memory, so no half-written file of the real output is ever abandoned (libpng prints
+/// on abandoning one).
+OIIO::TypeDesc typeStoredFor(const std::string& path, OIIO::TypeDesc requested)
 {
-    g_hasUnfinished = 0;
-    OIIO::Filesystem::remove(tmp);
+    auto out = OIIO::ImageOutput::create(path);
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    if (!out || !out->supports("ioproxy") || !out->set_ioproxy(&memory))
+        return requested;
+    OIIO::ImageSpec probe(1, 1, 1, requested);
+    if (!out->open(path, probe))
+        return requested;
+    const OIIO::TypeDesc stored = out->spec().format;
+    const double zero = 0.0;
+    out->write_image(OIIO::TypeDesc::DOUBLE, &zero);
+    out->close();
+    return stored;
 }
 
-std::string temporarySibling(const std::string& path)
+/// Whether `out` writes into the checked file (AtomicFileProxy) rather than opening the temporary file by name
+/// (its own writes then unchecked, the read back in commit() the check). OIIO 2.4's TIFF writer, given a proxy,
+/// points the file's first directory at its Exif directory, so the file no longer reads as an image.
+bool writesThroughProxy(const OIIO::ImageOutput& out)
 {
-    const std::string dir = OIIO::Filesystem::parent_path(path);
-    const std::string name = OIIO::Filesystem::filename(path);
-    const std::string ext = OIIO::Filesystem::extension(path);
-    // Keep the extension last so the format is still chosen by it; a leading dot hides the file.
-    std::string tmp = "." + name + ".focus-" + std::to_string(getpid()) + ext;
-    return dir.empty() ? tmp : dir + "/" + tmp;
+    return out.supports("ioproxy") && std::string(out.format_name()) != "tiff";
+}
+
+/// ImageBuf::write's spec for `src`: scanlines, the requested type or else the pixels' native ones.
+OIIO::ImageSpec outputSpec(const OIIO::ImageBuf& src, OIIO::TypeDesc format)
+{
+    OIIO::ImageSpec spec = src.spec();
+    spec.tile_width = spec.tile_height = spec.tile_depth = 0;
+    if (format != OIIO::TypeUnknown) {
+        spec.set_format(format);
+        spec.channelformats.clear();
+    } else {
+        spec.set_format(src.nativespec().format);
+        spec.channelformats = src.nativespec().channelformats;
+    }
+    return spec;
+}
+
+/// Why the file at `path` does not read back as an image of `written`'s size; "" when it does. OpenEXR reports
+/// every failure as it writes, so its files are opened only; the other codecs' files are decoded whole.
+std::string problemReadingBack(const std::string& path, const OIIO::ImageSpec& written, bool decodeAll)
+{
+    auto in = OIIO::ImageInput::open(path);
+    if (!in)
+        return OIIO::geterror();
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width != written.width || spec.height != written.height)
+        return OIIO::Strutil::fmt::format("it reads as {}x{}, not {}x{}", spec.width, spec.height, written.width,
+                                          written.height);
+    if (decodeAll && !spec.deep) {
+        std::vector<unsigned char> pixels(spec.image_bytes());
+        if (!in->read_image(0, 0, 0, spec.nchannels, spec.format, pixels.data()))
+            return in->geterror();
+    }
+    return "";
 }
 
 }  // namespace
 
-void removeUnfinishedOutput()
-{
-    if (g_hasUnfinished)
-        ::unlink(g_unfinished);
-}
-
 bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, std::string* error,
                           const std::string& dataFormat)
 {
-    if (OIIO::Filesystem::is_directory(path))
-        return failWith(path, "is a folder; name a file to write", error);
     OIIO::TypeDesc format = dataFormat.empty() ? OIIO::TypeUnknown : OIIO::TypeDesc(dataFormat);
     if (!dataFormat.empty() && format == OIIO::TypeUnknown)
         return failWith(path, "unknown data format '" + dataFormat + "'", error);
-    if (format == OIIO::TypeUnknown && isExrByName(path))
-        format = OIIO::TypeHalf;
-    const std::string tmp = temporarySibling(path);
-    const std::string fileformat = OIIO::Filesystem::extension(path, false);
-    markUnfinished(tmp);
-    if (!src.write(tmp, format, fileformat)) {
-        removeTemporary(tmp);
-        return failWith(path, src.geterror(), error);
-    }
+    detail::AtomicFile file;
+    if (!file.create(path, error))
+        return false;
     std::string why;
-    if (!OIIO::Filesystem::rename(tmp, path, why)) {
-        removeTemporary(tmp);
-        return failWith(path, "cannot rename the finished file into place: " + why, error);
+    std::unique_ptr<OIIO::ImageOutput> out = createOutput(path, why);
+    if (!out)
+        return failWith(path, why, error);
+    if (format != OIIO::TypeUnknown) {
+        if (const OIIO::TypeDesc stored = typeStoredFor(path, format); stored != format)
+            return failWith(path, OIIO::Strutil::fmt::format("{} files cannot hold {} pixels (type={}); the nearest "
+                                                             "they hold is {}",
+                                                             out->format_name(), format, dataFormat, stored),
+                            error);
+    } else if (isExrByName(path)) {
+        format = OIIO::TypeHalf;
     }
-    g_hasUnfinished = 0;
+    const OIIO::ImageSpec spec = outputSpec(src, format);
+    detail::AtomicFileProxy proxy(file);
+    if (writesThroughProxy(*out))
+        out->set_ioproxy(&proxy);
+    const bool written = out->open(file.temporaryPath(), spec) && src.write(out.get());
+    // A failed call is the writer's verdict; an error it recorded without failing is not: OIIO 2.4's TIFF
+    // writer records "failed TIFFWriteCustomDirectory() of the Exif data" on every file it writes whole. The
+    // read back in commit() judges the file itself.
+    if (!out->close() || !written) {
+        std::string problem = src.geterror();
+        if (problem.empty())
+            problem = out->geterror();
+        return failWith(path, problem.empty() ? "the writer failed" : problem, error);
+    }
+    out.reset();
+    const bool decodeAll = !isExrByName(path);
+    if (!file.commit([&](const std::string& tmp) { return problemReadingBack(tmp, spec, decodeAll); }, error))
+        return false;
     OIIO::ImageCache::create(true)->invalidate(OIIO::ustring(path));  // a later read must see the new file
     return true;
 }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "focus/defocus.h"
 #include "refocus/deep_ray_march.h"
 #include "frequency/maps.h"
 #include "util/parallel.h"
@@ -18,6 +19,11 @@
 namespace focus {
 
 namespace {
+
+/// Uniform sampling's most rays per pixel, as renderThinLens's.
+constexpr int kMostSamplesPerPixel = 1 << 20;
+/// The reconstruction's most neighbours: each rebuilt pixel searches and weighs twice as many where sparse.
+constexpr int kMostNeighbours = 1024;
 
 /// The steepest view of a surface a point sample's depth tolerance allows for (see refocus.h).
 constexpr double kSteepestSurface_deg = 75.0;
@@ -53,12 +59,16 @@ std::string validate(const Lens& lens, const RefocusOptions& options)
 {
     if (std::string why = validateLens(lens); !why.empty())
         return why;
-    if (!options.adaptive && options.spp < 1)
-        return "spp must be at least 1 (got " + std::to_string(options.spp) + ")";
+    if (!options.adaptive && (options.spp < 1 || options.spp > kMostSamplesPerPixel))
+        return OIIO::Strutil::fmt::format("spp must lie in 1–{} (got {})", kMostSamplesPerPixel, options.spp);
     if (options.adaptive && !(options.frequency.quality > 0.0))
         return "quality k must be positive";
-    if (options.adaptive && options.neighbours < 1)
-        return "neighbours must be at least 1 (got " + std::to_string(options.neighbours) + ")";
+    if (options.adaptive && (options.neighbours < 1 || options.neighbours > kMostNeighbours))
+        return OIIO::Strutil::fmt::format("neighbours must lie in 1–{} (got {})", kMostNeighbours, options.neighbours);
+    if (options.adaptive
+        && (options.frequency.maxLensSamples < 1 || options.frequency.maxLensSamples > kMostSamplesPerPixel))
+        return OIIO::Strutil::fmt::format("the most lens samples N_l (nl) must lie in 1–{} (got {})", kMostSamplesPerPixel,
+                                          options.frequency.maxLensSamples);
     if (options.adaptive && options.pilotRays < 1)
         return "pilot rays must be at least 1 (got " + std::to_string(options.pilotRays) + ")";
     if (!(options.minDensity > 0.0))
@@ -78,8 +88,20 @@ bool refocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& deepSrc, const Lens& len
         dst.errorfmt("refocus: {}", why);
         return false;
     }
+    if (!roi.defined())
+        roi = OIIO::get_roi_full(deepSrc.spec());
+    if (const double rays = double(roi.npixels()) * options.spp; !options.adaptive && rays > kMostLensRays) {
+        dst.errorfmt("refocus: {}x{} pixels at spp={} are {:.3g} lens rays, more than the {:.3g} a frame may take",
+                     roi.width(), roi.height(), options.spp, rays, kMostLensRays);
+        return false;
+    }
+    OIIO::ImageBuf finite;
+    const long long nonFinite = fixNonFinite(
+        finite, deepSrc, findDepthChannel(deepSrc.spec(), options.samples.depthChannel, nullptr), options.nonFinite,
+        nthreads);
+    const OIIO::ImageBuf& input = nonFinite > 0 ? finite : deepSrc;
     OIIO::ImageBuf samples;
-    if (!toDeepSamples(samples, deepSrc, lens, options.samples, nullptr, {}, nthreads)) {
+    if (!toDeepSamples(samples, input, lens, options.samples, nullptr, {}, nthreads)) {
         dst.errorfmt("refocus: {}", samples.geterror());
         return false;
     }
@@ -87,8 +109,6 @@ bool refocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& deepSrc, const Lens& len
     const double tolerance =
         options.depthTolerance > 0.0 ? options.depthTolerance : defaultTolerance(lens, spec.full_width);
     const detail::DeepRayMarcher marcher(samples, lens, tolerance);
-    if (!roi.defined())
-        roi = OIIO::get_roi_full(deepSrc.spec());
     roi.chbegin = 0, roi.chend = int(marcher.channels().size());
     std::vector<std::string> names;
     for (int c : marcher.channels())
@@ -100,7 +120,7 @@ bool refocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& deepSrc, const Lens& len
     OIIO::ImageBuf out(outSpec);
     RefocusStats stats;
     if (options.adaptive) {
-        if (!detail::refocusAdaptive(out, deepSrc, marcher, lens, options, roi, nthreads, stats)) {
+        if (!detail::refocusAdaptive(out, input, marcher, lens, options, roi, nthreads, stats)) {
             dst.errorfmt("refocus: {}", out.geterror());
             return false;
         }
@@ -109,6 +129,7 @@ bool refocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& deepSrc, const Lens& len
         stats.lens_rays = refocusUniform(out, marcher, options, roi, nthreads);
     }
     dst = std::move(out);
+    stats.nonFiniteSamples = nonFinite;
     stats.seconds = timer();
     if (options.stats)
         *options.stats = stats;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "focus/image_io.h"
+
 namespace focus::detail {
 
 Imath::V3d Film::pinholeDirection(double px, double py) const
@@ -17,20 +19,27 @@ Ray Film::worldRay(const Imath::V3d& origin, const Imath::V3d& direction) const
     return {position + toWorld(origin), toWorld(direction)};
 }
 
-bool setUpFilm(const Scene& scene, int width, int height, const OIIO::ROI& roi, Film& film, std::string* error)
+bool setUpFilm(const Scene& scene, int width, int height, const OIIO::ROI& roi, double bytesPerPixel,
+               uint64_t maxMemory_bytes, Film& film, std::string* error)
 {
     const SceneCamera& camera = scene.camera;
     film.width = width > 0 ? width : camera.width;
     film.height = height > 0 ? height : camera.height;
     const OIIO::ROI frame(0, film.width, 0, film.height);
     film.roi = roi.defined() ? roi : frame;
-    if (width < 0 || height < 0 || film.width < 1 || film.height < 1)
-        *error = OIIO::Strutil::fmt::format("the image size {}x{} is not positive", film.width, film.height);
+    const std::string size = OIIO::Strutil::fmt::format("{}x{}", film.width, film.height);
+    if (width < 0 || height < 0)
+        *error = OIIO::Strutil::fmt::format("the image size {}x{} is not positive (0 = the camera's)", width, height);
+    else if (film.width < 1 || film.height < 1)
+        *error = "the camera's image size " + size + " is not positive";
     else if (!(camera.focalLength_mm > 0.0) || !(camera.sensorWidth_mm > 0.0))
         *error = "the camera's focal length and film back must be positive";
     else if (OIIO::roi_intersection(film.roi, frame) != film.roi || film.roi.npixels() == 0)
-        *error = OIIO::Strutil::fmt::format("the region {} is not inside the {}x{} frame", film.roi, film.width,
-                                            film.height);
+        *error = OIIO::Strutil::fmt::format("the region {} is not inside the {} frame", film.roi, size);
+    else if (std::string problem = memoryLimitProblem("a " + size + " image", double(film.roi.npixels()) * bytesPerPixel,
+                                                      maxMemory_bytes);
+             !problem.empty())
+        *error = std::move(problem);
     else {
         film.focalLength_px = focalLength_px(camera, film.width);
         film.worldToCamera = worldToCamera(camera);

@@ -1,6 +1,7 @@
 // The frame a render draws: the scene camera at the requested size, the pixels asked for, how a film point's
 // rays leave the camera, and the image spec that records the camera for later commands.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,11 @@ struct Film {
 };
 
 /// film ← the scene camera at width×height (0 = the camera's own), rendering `roi` (undefined = the whole
-/// frame). False with a one-line *error when the camera or the sizes make no image.
-bool setUpFilm(const Scene& scene, int width, int height, const OIIO::ROI& roi, Film& film, std::string* error);
+/// frame), whose pixels take `bytesPerPixel` each. False with a one-line *error when the camera or the sizes
+/// make no image, or when the pixels need more than `maxMemory_bytes` (0 = defaultMaxMemory_bytes()): checked
+/// before anything is allocated, since an image that cannot be allocated would otherwise be drawn into.
+bool setUpFilm(const Scene& scene, int width, int height, const OIIO::ROI& roi, double bytesPerPixel,
+               uint64_t maxMemory_bytes, Film& film, std::string* error);
 
 /// A float spec for the film's pixels with `channels` (A and Z marked as alpha and depth), `deep` or flat, and
 /// the camera attributes listed in render.h.

@@ -4,14 +4,14 @@
 
 namespace focus::detail {
 
-bool setUpPinholeFilm(const Scene& scene, const PinholeOptions& options, const OIIO::ROI& roi, Film& film,
-                      std::string* error)
+bool setUpPinholeFilm(const Scene& scene, const PinholeOptions& options, const OIIO::ROI& roi, double bytesPerPixel,
+                      Film& film, std::string* error)
 {
     if (options.supersample < 1 || options.supersample > 64) {
         *error = "supersample must lie in 1–64 (got " + std::to_string(options.supersample) + ")";
         return false;
     }
-    return setUpFilm(scene, options.width, options.height, roi, film, error);
+    return setUpFilm(scene, options.width, options.height, roi, bytesPerPixel, options.maxMemory_bytes, film, error);
 }
 
 Ray pinholeRay(const Film& film, const PinholeOptions& options, int x, int y, int i)

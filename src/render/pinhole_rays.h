@@ -9,9 +9,9 @@
 
 namespace focus::detail {
 
-/// setUpFilm for `options`' size, after checking its supersampling.
-bool setUpPinholeFilm(const Scene& scene, const PinholeOptions& options, const OIIO::ROI& roi, Film& film,
-                      std::string* error);
+/// setUpFilm for `options`' size and memory limit, pixels of `bytesPerPixel`, after checking its supersampling.
+bool setUpPinholeFilm(const Scene& scene, const PinholeOptions& options, const OIIO::ROI& roi, double bytesPerPixel,
+                      Film& film, std::string* error);
 
 /// Ray i of the supersample² rays of pixel (x, y): from the pinhole through a point jittered in its stratum
 /// (the pixel centre when supersample = 1), its camera-space direction scaled so that t is planar depth.

@@ -68,7 +68,9 @@ bool renderDeep(OIIO::ImageBuf& dst, const Scene& scene, const DeepOptions& opti
 {
     detail::Film film;
     std::string why;
-    if (!detail::setUpPinholeFilm(scene, options, roi, film, &why)) {
+    // Per pixel: its list of samples, then the deep image's sample count, capacity and offset.
+    const double bytesPerPixel = sizeof(std::vector<detail::DeepSample>) + 3 * sizeof(unsigned int);
+    if (!detail::setUpPinholeFilm(scene, options, roi, bytesPerPixel, film, &why)) {
         dst.errorfmt("renderDeep: {}", why);
         return false;
     }

@@ -1,6 +1,7 @@
 // The hidden-surface processor's pinhole image (Potmesil & Chakravarty §3.1): RGBA, planar depth and surface id.
 #include "focus/render.h"
 
+#include "io/allocation.h"
 #include "render/film.h"
 #include "render/pinhole_rays.h"
 #include "render/ray_trace.h"
@@ -12,11 +13,15 @@ bool renderPinhole(OIIO::ImageBuf& dst, const Scene& scene, const PinholeOptions
 {
     detail::Film film;
     std::string why;
-    if (!detail::setUpPinholeFilm(scene, options, roi, film, &why)) {
+    if (!detail::setUpPinholeFilm(scene, options, roi, 6 * sizeof(float), film, &why)) {
         dst.errorfmt("renderPinhole: {}", why);
         return false;
     }
     OIIO::ImageBuf image(detail::filmSpec(scene, film, {"R", "G", "B", "A", "Z", "id"}));
+    if (const std::string problem = detail::allocationProblem(image); !problem.empty()) {
+        dst.errorfmt("renderPinhole: {}", problem);
+        return false;
+    }
     detail::RayCounter counter;
     const int rays = options.supersample * options.supersample;
     detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {

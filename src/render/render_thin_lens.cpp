@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/allocation.h"
 #include "render/film.h"
 #include "render/ray_trace.h"
 #include "util/sampling.h"
@@ -95,7 +96,10 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
     std::string why = lensMismatch(lens, scene);
     if (why.empty() && (options.samplesPerPixel < 1 || options.samplesPerPixel > (1 << 20)))
         why = "samplesPerPixel must lie in 1–1048576 (got " + std::to_string(options.samplesPerPixel) + ")";
-    if (!why.empty() || !detail::setUpFilm(scene, options.width, options.height, roi, film, &why)) {
+    const double bytesPerPixel = (options.lensVariance ? 5 : 4) * sizeof(float);
+    if (!why.empty()
+        || !detail::setUpFilm(scene, options.width, options.height, roi, bytesPerPixel, options.maxMemory_bytes, film,
+                              &why)) {
         dst.errorfmt("renderThinLens: {}", why);
         return false;
     }
@@ -109,6 +113,10 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
     spec.attribute("focus", float(lens.focusDistance_mm / 1000.0));
     spec.attribute("FNumber", float(lens.fNumber));
     OIIO::ImageBuf image(spec);
+    if (const std::string problem = detail::allocationProblem(image); !problem.empty()) {
+        dst.errorfmt("renderThinLens: {}", problem);
+        return false;
+    }
     detail::RayCounter counter;
     const int n = options.samplesPerPixel;
     detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {

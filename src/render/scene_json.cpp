@@ -4,7 +4,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/strutil.h>
 
 #include <cmath>
@@ -13,6 +12,8 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/input_file.h"
 
 namespace focus {
 
@@ -326,8 +327,8 @@ bool loadScene(const std::string& path, Scene& scene, std::string* error)
             *error = path + ": " + OIIO::Strutil::replace(why, "\n", " ", true);
         return false;
     };
-    if (!OIIO::Filesystem::is_regular(path))
-        return failWith("no such file");
+    if (const std::string problem = detail::inputFileProblem(path, "a scene file"); !problem.empty())
+        return failWith(problem);
     std::ifstream in(path);
     std::stringstream text;
     text << in.rdbuf();

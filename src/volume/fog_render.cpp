@@ -1,5 +1,6 @@
 #include "volume/fog_render.h"
 
+#include <atomic>
 #include <cmath>
 
 #include <OpenImageIO/imagebufalgo_util.h>
@@ -36,7 +37,8 @@ FogRender::FogRender(const FogVolume& volume, const VolumeCamera& camera, const 
 }
 
 bool FogRender::prepare(const FogVolume& volume, const VolumeCamera& camera, const VolumeOptions& options,
-                        const OIIO::ROI& roi, int nthreads, std::unique_ptr<FogRender>& render, std::string* error)
+                        const OIIO::ROI& roi, double bytesPerPixel, int nthreads, std::unique_ptr<FogRender>& render,
+                        std::string* error)
 {
     if (!volume.grids) {
         *error = "the volume has not been read";
@@ -47,12 +49,18 @@ bool FogRender::prepare(const FogVolume& volume, const VolumeCamera& camera, con
         *error = OIIO::Strutil::fmt::format("the step {} is not a positive length (0 = half a voxel)", options.step);
         return false;
     }
+    if (options.step > 0.0 && options.step < volume.voxelSize / kFinestStepsPerVoxel) {
+        *error = OIIO::Strutil::fmt::format("the step {} is finer than 1/{} of the voxel ({}): the density is "
+                                            "trilinear inside a voxel, finer steps only cost time",
+                                            options.step, kFinestStepsPerVoxel, volume.voxelSize);
+        return false;
+    }
     if (lit && !(options.lightDirection.length() > 0.0)) {
         *error = "the light direction is zero";
         return false;
     }
     std::unique_ptr<FogRender> r(new FogRender(volume, camera, options));
-    if (!setUpFilm(r->frame_, 0, 0, roi, r->film_, error))
+    if (!setUpFilm(r->frame_, 0, 0, roi, bytesPerPixel, options.maxMemory_bytes, r->film_, error))
         return false;
     r->step_ = options.step > 0.0 ? options.step : 0.5 * volume.voxelSize;
     if (lit) {
@@ -71,17 +79,19 @@ OIIO::ImageSpec FogRender::spec(const std::vector<std::string>& channels, bool d
 }
 
 void FogRender::marchPixels(int nthreads,
-                            const std::function<void(int, int, const std::vector<FogStep>&)>& pixel) const
+                            const std::function<bool(int, int, const std::vector<FogStep>&)>& pixel) const
 {
     const OIIO::paropt tiles(nthreads, OIIO::paropt::SplitDir::Tile, 1024);  // 8×8-pixel tiles, as the renderer's
+    std::atomic<bool> stopped{false};
     OIIO::ImageBufAlgo::parallel_image(film_.roi, tiles, [&](OIIO::ROI tile) {
         FogProbe probe(field_);
         std::vector<FogStep> steps;
-        for (int y = tile.ybegin; y < tile.yend; ++y)
-            for (int x = tile.xbegin; x < tile.xend; ++x) {
+        for (int y = tile.ybegin; y < tile.yend && !stopped; ++y)
+            for (int x = tile.xbegin; x < tile.xend && !stopped; ++x) {
                 marchCameraRay(probe, film_.worldRay(Imath::V3d(0.0), film_.pinholeDirection(x + 0.5, y + 0.5)),
                                steps);
-                pixel(x, y, steps);
+                if (!pixel(x, y, steps))
+                    stopped = true;
             }
     });
 }

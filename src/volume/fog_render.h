@@ -18,6 +18,9 @@ namespace focus::detail {
 /// A ray stops once its transmittance is below this: nothing behind could show, even a bright emitter.
 constexpr double kOpaqueTransmittance = 1e-6;
 
+/// The finest march step, in steps per voxel (VolumeOptions::step).
+constexpr int kFinestStepsPerVoxel = 16;
+
 /// Colour as the march accumulates it.
 using ColourD = Imath::Color3<double>;
 
@@ -32,10 +35,12 @@ struct FogStep {
 
 class FogRender {
 public:
-    /// render ← `volume` through `camera` for the pixels `roi` (undefined = all). Fails with a one-line *error
-    /// for a camera that makes no image or a bad step or light direction.
+    /// render ← `volume` through `camera` for the pixels `roi` (undefined = all), each taking `bytesPerPixel`.
+    /// Fails with a one-line *error for a camera that makes no image, pixels past options.maxMemory_bytes, or a
+    /// bad step or light direction.
     static bool prepare(const FogVolume& volume, const VolumeCamera& camera, const VolumeOptions& options,
-                        const OIIO::ROI& roi, int nthreads, std::unique_ptr<FogRender>& render, std::string* error);
+                        const OIIO::ROI& roi, double bytesPerPixel, int nthreads, std::unique_ptr<FogRender>& render,
+                        std::string* error);
 
     const OIIO::ROI& roi() const { return film_.roi; }
     double step() const { return step_; }  ///< scene units
@@ -44,8 +49,8 @@ public:
 
     /// Calls pixel(x, y, steps) for every pixel of roi() on up to `nthreads` threads, `steps` being the fog
     /// steps of the ray through the pixel's centre, front to back, until its transmittance is below
-    /// kOpaqueTransmittance.
-    void marchPixels(int nthreads, const std::function<void(int, int, const std::vector<FogStep>&)>& pixel) const;
+    /// kOpaqueTransmittance. Once a call returns false the pixels left are skipped.
+    void marchPixels(int nthreads, const std::function<bool(int, int, const std::vector<FogStep>&)>& pixel) const;
 
 private:
     FogRender(const FogVolume& volume, const VolumeCamera& camera, const VolumeOptions& options);

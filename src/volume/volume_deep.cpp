@@ -3,9 +3,14 @@
 // read backwards), so that compositing the samples gives the march's composite.
 #include "focus/volume.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <OpenImageIO/deepdata.h>
+#include <OpenImageIO/strutil.h>
+
+#include "focus/image_io.h"
 
 #include "volume/fog_render.h"
 #include "util/roi_index.h"
@@ -22,6 +27,44 @@ struct VolumeSample {
 struct SampleBounds {
     double maxAlpha;
     double maxThickness;
+};
+
+/// What a sample takes while the frame is marched (in its pixel's list, a vector's growth included) and once
+/// stored in the deep image (six floats).
+constexpr double kSampleBytes = 2 * sizeof(VolumeSample) + 6 * sizeof(float);
+/// What a pixel takes: its list of samples, then the deep image's sample count, capacity and offset.
+constexpr double kPixelBytes = sizeof(std::vector<VolumeSample>) + 3 * sizeof(unsigned int);
+
+/// The most samples toSamples makes of a ray of `steps` steps: one per step, and the parts beyond its first of
+/// each step split by maxAlpha. A part's optical depth is at least −ln(1 − maxAlpha), and the parts' optical
+/// depths sum to at most 2·ln(1/kOpaqueTransmittance): the ray stops once its transmittance is below that, and
+/// its last step is cut as if no more opaque. A step's part count may round up once more than its share: hence
+/// the second step.
+double mostSamples(size_t steps, double maxAlpha)
+{
+    const double partsOfOpaqueFog = 2.0 * std::log(1.0 / detail::kOpaqueTransmittance) / -std::log1p(-maxAlpha);
+    return 2.0 * double(steps) + std::floor(partsOfOpaqueFog) + 1.0;
+}
+
+/// The samples the frame may still take, shared by the threads. A pixel reserves the most it can make before
+/// its steps become samples and gives back what it did not use, so the frame never holds more than the limit.
+class SampleBudget {
+public:
+    explicit SampleBudget(double samples) : left_(int64_t(std::clamp(samples, 0.0, 1e18))) {}
+
+    bool reserve(double samples)
+    {
+        const int64_t wanted = int64_t(std::min(samples, 1e18));
+        int64_t left = left_.load();
+        while (wanted <= left)
+            if (left_.compare_exchange_weak(left, left - wanted))
+                return true;
+        return false;
+    }
+    void giveBack(double samples) { left_ += int64_t(samples); }
+
+private:
+    std::atomic<int64_t> left_;
 };
 
 /// Appends `step` as the fewest equal parts of alpha at most maxAlpha. Parts of a homogeneous step have alpha
@@ -95,18 +138,45 @@ bool volumeToDeep(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCame
         why = "the largest sample alpha must lie between 0 and 1";
     else if (!(options.maxSampleThickness >= 0.0))
         why = "the largest sample thickness must not be negative";
-    if (!why.empty() || !detail::FogRender::prepare(volume, camera, options, roi, nthreads, render, &why)) {
+    if (!why.empty() || !detail::FogRender::prepare(volume, camera, options, roi, kPixelBytes, nthreads, render, &why)) {
         dst.errorfmt("volumeToDeep: {}", why);
         return false;
     }
     const SampleBounds bounds{options.maxSampleAlpha,
                               options.maxSampleThickness > 0.0 ? options.maxSampleThickness : 8.0 * render->step()};
     const OIIO::ROI& frame = render->roi();
+    const double limit_bytes = double(options.maxMemory_bytes > 0 ? options.maxMemory_bytes : defaultMaxMemory_bytes());
+    const double frame_bytes = double(frame.npixels()) * kPixelBytes;
+    const double opaquePixel = mostSamples(0, bounds.maxAlpha);
+    if (const std::string problem = memoryLimitProblem(
+            OIIO::Strutil::fmt::format("a pixel of opaque fog in samples of alpha at most {} (maxalpha): up to "
+                                       "{:.3g} samples,",
+                                       options.maxSampleAlpha, opaquePixel),
+            frame_bytes + opaquePixel * kSampleBytes, uint64_t(limit_bytes));
+        !problem.empty()) {
+        dst.errorfmt("volumeToDeep: {}", problem);
+        return false;
+    }
+    SampleBudget budget((limit_bytes - frame_bytes) / kSampleBytes);
+    std::atomic<bool> overBudget{false};
     std::vector<std::vector<VolumeSample>> pixels(frame.npixels());
     render->marchPixels(nthreads, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
-        const size_t index = detail::pixelIndex(frame, x, y);
-        toSamples(steps, bounds, pixels[index]);
+        const double most = mostSamples(steps.size(), bounds.maxAlpha);
+        if (!budget.reserve(most)) {
+            overBudget = true;
+            return false;
+        }
+        std::vector<VolumeSample>& samples = pixels[detail::pixelIndex(frame, x, y)];
+        toSamples(steps, bounds, samples);
+        budget.giveBack(most - double(samples.size()));
+        return true;
     });
+    if (overBudget) {
+        dst.errorfmt("volumeToDeep: the deep samples of the {}x{} pixels need more than the memory limit of {} "
+                     "(--maxmem); a larger largest alpha (maxalpha) or thickness, or fewer pixels, need less",
+                     frame.width(), frame.height(), OIIO::Strutil::memformat(int64_t(limit_bytes)));
+        return false;
+    }
     OIIO::ImageBuf image(render->spec({"R", "G", "B", "A", "Z", "ZBack"}, true));
     storeSamples(image, pixels);
     dst = std::move(image);

@@ -2,6 +2,7 @@
 // flattened volumeToDeep must reproduce.
 #include "focus/volume.h"
 
+#include "io/allocation.h"
 #include "volume/fog_render.h"
 
 namespace focus {
@@ -11,11 +12,15 @@ bool renderVolume(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCame
 {
     std::unique_ptr<detail::FogRender> render;
     std::string why;
-    if (!detail::FogRender::prepare(volume, camera, options, roi, nthreads, render, &why)) {
+    if (!detail::FogRender::prepare(volume, camera, options, roi, 4 * sizeof(float), nthreads, render, &why)) {
         dst.errorfmt("renderVolume: {}", why);
         return false;
     }
     OIIO::ImageBuf image(render->spec({"R", "G", "B", "A"}, false));
+    if (const std::string problem = detail::allocationProblem(image); !problem.empty()) {
+        dst.errorfmt("renderVolume: {}", problem);
+        return false;
+    }
     render->marchPixels(nthreads, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
         detail::ColourD colour(0.0);
         double transmittance = 1.0;
@@ -25,6 +30,7 @@ bool renderVolume(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCame
         }
         const float pixel[4] = {float(colour.x), float(colour.y), float(colour.z), float(1.0 - transmittance)};
         image.setpixel(x, y, pixel, 4);
+        return true;
     });
     dst = std::move(image);
     return true;

@@ -176,7 +176,7 @@ int main(int argc, const char** argv)
     try {
         parsed = ap.parse_args(argc, argv);
     } catch (const std::bad_alloc&) {
-        session.fail("out of memory (--maxmem refuses inputs too large to read before reading them)");
+        session.fail("out of memory: the machine could not supply the memory this command needed");
     } catch (const std::exception& e) {
         session.fail(std::string("internal error: ") + e.what());
     }

@@ -1,6 +1,7 @@
 // Plots of the defocused diffraction pattern I(u, v)/I0 against v, one curve per u, as in Potmesil &
 // Chakravarty's Fig. 7.
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
@@ -25,8 +26,11 @@ LommelPlotLayout lommelPlotLayout(int width, int height, double vmax);
 std::vector<float> lommelPlotColour(size_t index);
 
 /// dst ← a width × height RGB float plot (linear light) on white: axes with ticks every π in v and every 0.2
-/// in I/I0, one polyline I(u, v)/I0 per u (eq. 14) in lommelPlotColour(index), and labels and a legend where
-/// OIIO finds a font. False with an error on dst for a plot too small to draw, vmax ≤ 0, or no u.
-bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height);
+/// in I/I0, one polyline I(u, v)/I0 per u (eq. 14) in lommelPlotColour(index), and labels and a legend (as many
+/// lines as the plot is tall) where OIIO finds a font. False with an error on dst for a plot too small to draw
+/// or over 16384 pixels a side, pixels past `maxMemory_bytes` (0 = defaultMaxMemory_bytes()), vmax outside
+/// (0, 1000], or no u, more than 32 or one not finite.
+bool plotLommelProfiles(OIIO::ImageBuf& dst, const std::vector<double>& u, double vmax, int width, int height,
+                        uint64_t maxMemory_bytes = 0);
 
 }  // namespace focus

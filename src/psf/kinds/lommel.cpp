@@ -26,6 +26,11 @@ constexpr double kMinShells = 128.0;
 /// panels of one v with 4 Gauss points: the pattern's rings are ≥ π wide in v, so a panel meets them to ~1e-8.
 constexpr double kSeriesPanel_v = 1.0;
 constexpr int kSeriesPoints = 4;
+/// The wavelengths the pattern is computed for. Its scale κ grows as 1/λ and the work of a table with κ·R (u),
+/// and its skirt in pixels as λ: far outside light's range, a table would take hours or more memory than the
+/// machine has.
+constexpr double kShortestWavelength_nm = 100.0;
+constexpr double kLongestWavelength_nm = 20000.0;
 
 class LommelPsf final : public RadialPsf {
 public:
@@ -71,8 +76,9 @@ private:
 
 std::string whyUnusable(const PsfParams& params, const Lens& lens, int imageWidth_px)
 {
-    if (!(std::isfinite(params.wavelength_nm) && params.wavelength_nm > 0.0))
-        return psfParamProblem("wavelength", params.wavelength_nm, "nm must be positive");
+    if (!(params.wavelength_nm >= kShortestWavelength_nm && params.wavelength_nm <= kLongestWavelength_nm))
+        return psfParamProblem("wavelength", params.wavelength_nm,
+                               "nm lies outside 100–20000 nm (ultraviolet to thermal infrared)");
     if (!(lens.fNumber > 0.0 && std::isfinite(lens.fNumber)) || !(lens.sensorWidth_mm > 0.0)
         || !std::isfinite(lens.sensorWidth_mm) || imageWidth_px <= 0)
         return "psf lommel needs a positive f-number, sensor width and image width";

@@ -14,6 +14,8 @@
 #include <openvdb/tools/RayIntersector.h>
 #include <openvdb/tree/LeafManager.h>
 
+#include "io/atomic_file.h"
+#include "io/vdb_inspect.h"
 #include "util/parallel.h"
 
 namespace focus::detail {
@@ -90,10 +92,37 @@ struct Trilinear {
     typename GridT::ValueType operator()(const Imath::V3d& p) const { return sampler.wsSample(toVdb(p)); }
 };
 
+/// openvdb::io::File::write's archive, writing to any seekable stream: the grid offsets it records let
+/// readers seek to each grid, as they can in every file io::File writes.
+class CheckedArchive : public openvdb::io::Archive {
+public:
+    void writeSeekable(std::ostream& stream, const openvdb::GridCPtrVec& grids) const
+    {
+        write(stream, grids, /*seekable=*/true);
+    }
+};
+
+/// Why the VDB file at `path` does not hold the grid `gridName`; "" when it does.
+std::string problemReadingBack(const std::string& path, const std::string& gridName)
+{
+    try {
+        openvdb::io::File file(path);
+        file.open(false);
+        return file.hasGrid(gridName) ? "" : "it has no grid '" + gridName + "'";
+    } catch (const openvdb::Exception& e) {
+        return e.what();
+    }
+}
+
 }  // namespace
 
-bool readFogVolume(const std::string& path, const FogGridNames& names, FogVolume& volume, std::string* error)
+bool readFogVolume(const std::string& path, const FogGridNames& names, FogVolume& volume, std::string* error,
+                   uint64_t maxMemory_bytes)
 {
+    if (const std::string problem = detail::vdbFileProblem(path, maxMemory_bytes); !problem.empty()) {
+        *error = path + ": " + problem;
+        return false;
+    }
     initialiseOpenVdb();
     auto grids = std::make_shared<detail::FogGrids>();
     std::string why;
@@ -118,8 +147,13 @@ bool readFogVolume(const std::string& path, const FogGridNames& names, FogVolume
     return true;
 }
 
-bool listFogGrids(const std::string& path, std::vector<std::string>& names, std::string* error)
+bool listFogGrids(const std::string& path, std::vector<std::string>& names, std::string* error,
+                  uint64_t maxMemory_bytes)
 {
+    if (const std::string problem = detail::vdbFileProblem(path, maxMemory_bytes); !problem.empty()) {
+        *error = path + ": " + problem;
+        return false;
+    }
     initialiseOpenVdb();
     try {
         openvdb::io::File file(path);
@@ -269,13 +303,18 @@ bool writeFogGrid(const std::string& path, const std::string& gridName, const Im
     grid->pruneGrid();  // uniform regions become tiles, as simulation output has them
     grid->setName(gridName);
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    AtomicFile file;
+    if (!file.create(path, error))
+        return false;
     try {
-        openvdb::io::File(path).write(openvdb::GridCPtrVec{grid});
-        return true;
+        AtomicFileStreambuf buffer(file);
+        std::ostream stream(&buffer);
+        CheckedArchive().writeSeekable(stream, openvdb::GridCPtrVec{grid});
     } catch (const openvdb::Exception& e) {
         *error = path + ": " + e.what();
         return false;
     }
+    return file.commit([&](const std::string& written) { return problemReadingBack(written, gridName); }, error);
 }
 
 }  // namespace detail
