@@ -24,7 +24,9 @@ struct FogShape {
 
 /// Writes `shape` as the float fog-volume grid "density" of the VDB file `path`, its voxels in world
 /// coordinates through the grid's transform (scale by the voxel size, then the shape's offset). Deterministic
-/// in its voxels. False with a one-line *error for a non-positive size or density or a file it cannot write.
+/// in its voxels. Written as writeImageAtomically writes images (image_io.h): a temporary file beside `path`,
+/// every write checked, synced and read back, then renamed over it. False with a one-line *error for a
+/// non-positive size or density, more than 64 million voxels, or a file it cannot write.
 bool writeFogShape(const std::string& path, const FogShape& shape, std::string* error);
 
 }  // namespace focus

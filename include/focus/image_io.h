@@ -33,15 +33,18 @@ bool checkImageFile(const std::string& path, int subimage, uint64_t maxMemory_by
 bool readImage(const std::string& path, OIIO::ImageBuf& dst, std::string* error, int subimage = 0,
                uint64_t maxMemory_bytes = 0);
 
-/// Writes `src` to `path` atomically: to a temporary file in the same folder, then renamed over `path`, so a
-/// reader never sees a partial file and a failure leaves nothing behind. `path` may be the file `src` was read
-/// from. `dataFormat` is an OIIO type name ("half", "float", "uint8", …) or empty for the format's natural
-/// choice (half for EXR, uint8 for PNG).
+/// Writes `src` to `path` atomically: to a temporary file of a random name in the same folder (never following
+/// a file or symlink planted there), every write checked, synced, and read back (opened; decoded whole but for
+/// OpenEXR), then renamed over `path`, so a reader never sees a partial file and a failure (a full disk, a
+/// quota) leaves `path` as it was and nothing beside it. `path` may be the file `src` was read from; it may not
+/// be a folder, a device or a pipe, and its extension chooses the format. `dataFormat` is an OIIO type name
+/// ("half", "float", "uint8", …) or empty for the format's natural choice (half for EXR, uint8 for PNG); a
+/// type the format cannot hold is refused. False with a one-line *error naming `path`.
 bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, std::string* error,
                           const std::string& dataFormat = "");
 
-/// Deletes the temporary file writeImageAtomically() is writing, if any. Async-signal-safe: for a handler of
-/// SIGTERM and the like, so a killed process leaves no partial file behind either.
+/// Deletes the temporary file writeImageAtomically() or writeFogShape() is writing, if any. Async-signal-safe:
+/// for a handler of SIGTERM and the like, so a killed process leaves no partial file behind either.
 void removeUnfinishedOutput();
 
 }  // namespace focus

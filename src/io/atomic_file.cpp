@@ -78,10 +78,23 @@ AtomicFile::~AtomicFile()
 {
     if (fd_ >= 0)
         ::close(fd_);
-    if (!temporary_.empty() && !committed_) {
-        g_hasUnfinished = 0;
-        ::unlink(temporary_.c_str());
-    }
+    if (!committed_)
+        removeTemporary();
+}
+
+void AtomicFile::removeTemporary()
+{
+    if (temporary_.empty())
+        return;
+    g_hasUnfinished = 0;
+    ::unlink(temporary_.c_str());
+    temporary_.clear();
+}
+
+bool AtomicFile::abandon(const std::string& why, std::string* error)
+{
+    removeTemporary();
+    return fail(why, error);
 }
 
 bool AtomicFile::fail(const std::string& why, std::string* error) const
@@ -161,13 +174,13 @@ bool AtomicFile::commit(const std::function<std::string(const std::string&)>& pr
         writeErrno_ = errno;
     fd_ = -1;
     if (writeErrno_ != 0)
-        return fail(std::string("cannot write it: ") + std::strerror(writeErrno_), error);
+        return abandon(std::string("cannot write it: ") + std::strerror(writeErrno_), error);
     if (st.st_size == 0)
-        return fail("the writer wrote nothing", error);
+        return abandon("the writer wrote nothing", error);
     if (const std::string problem = problemReadingBack(temporary_); !problem.empty())
-        return fail("the file written does not read back: " + problem, error);
+        return abandon("the file written does not read back: " + problem, error);
     if (::rename(temporary_.c_str(), destination_.c_str()) != 0)
-        return fail(std::string("cannot rename the finished file into place: ") + std::strerror(errno), error);
+        return abandon(std::string("cannot rename the finished file into place: ") + std::strerror(errno), error);
     committed_ = true;
     g_hasUnfinished = 0;
     syncFolder(OIIO::Filesystem::parent_path(destination_));

@@ -47,6 +47,9 @@ public:
 
 private:
     bool fail(const std::string& why, std::string* error) const;
+    /// Removes the temporary file, then fail().
+    bool abandon(const std::string& why, std::string* error);
+    void removeTemporary();
 
     std::string destination_;
     std::string temporary_;

@@ -15,16 +15,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
-#include <sys/resource.h>
 
 using focus::test::makeImage;
 using focus::test::runFocustool;
 using focus::test::scratchDir;
 using focus::test::writeExr;
+using focus::test::fileBytes;
+using focus::test::folderEntries;
 using focus::test::readBack;
+using focus::test::writeFileBytes;
 
 namespace {
 
@@ -57,27 +57,6 @@ bool allFinite(const OIIO::ImageBuf& buf)
 }
 
 int lines(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
-
-std::vector<std::string> entries(const std::string& dir)
-{
-    std::vector<std::string> files;
-    OIIO::Filesystem::get_directory_entries(dir, files);
-    for (std::string& f : files)
-        f = OIIO::Filesystem::filename(f);
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
-std::string bytesOf(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void writeBytes(const std::string& path, const std::string& bytes)
-{
-    std::ofstream(path, std::ios::binary) << bytes;
-}
 
 /// Refocuses the grey scene with a NaN red at (10, 10) and an infinite green at (30, 20) by `defocus`.
 focus::test::RunResult defocusNonFiniteColour(const std::string& dir, const std::string& defocus)
@@ -113,6 +92,36 @@ TEST(HostileValues, NonFiniteColourIsClampedOnRequest)
     EXPECT_NEAR(out.getchannel(10, 10, 0, 1), 0.5f, 1e-4f);
 }
 
+TEST(HostileValues, RefocusContainsNonFiniteColourAsDefocusDoes)
+{
+    // Four spoilt samples, flat and deep: each would be in every ray that crosses it, and in every pixel near it
+    // through the frequency maps of adaptive=1.
+    const std::string dir = scratchDir();
+    OIIO::ImageBuf flat = greyScene();
+    for (int which = 0; which < 4; ++which)
+        setPixel(flat, 10 + 8 * which, 10 + 4 * which, which % 2, which < 2 ? kNaN : kInf);
+    writeExr(flat, dir + "/flat.exr");
+    const OIIO::ImageBuf deep = OIIO::ImageBufAlgo::deepen(flat);
+    ASSERT_TRUE(deep.write(dir + "/deep.exr", OIIO::TypeFloat)) << deep.geterror();
+    for (const char* input : {"flat.exr", "deep.exr"})
+        for (const std::string policy : {"drop", "clamp"})
+            for (const char* refocus : {"--refocus:spp=16", "--refocus:adaptive=1:quality=100"}) {
+                SCOPED_TRACE(std::string(input) + " " + refocus + " " + policy);
+                const auto r = runFocustool({dir + "/" + input, kLens, refocus + (":nonfinite=" + policy),
+                                             "-o:type=float", dir + "/out.exr"});
+                ASSERT_EQ(r.exitCode, 0) << r.err;
+                EXPECT_EQ(lines(r.err), 1) << r.err;
+                const std::string done = policy == "drop" ? "dropped" : "clamped";
+                EXPECT_NE(r.err.find("warning: --refocus: " + done + " 4 samples with NaN or infinite colour"),
+                          std::string::npos)
+                    << r.err;
+                EXPECT_TRUE(allFinite(readBack(dir + "/out.exr")));
+            }
+    const auto r = runFocustool({dir + "/flat.exr", kLens, "--refocus:nonfinite=keep"});
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find("nonfinite=keep is not drop or clamp"), std::string::npos) << r.err;
+}
+
 TEST(HostileValues, UnusableDepthIsSkippedAndCountedAndFarDepthStaysFinite)
 {
     const std::string dir = scratchDir();
@@ -146,7 +155,7 @@ std::string claimHugeWindow(const std::string& dir)
     OIIO::ImageBuf small = makeImage(4, 4, {"R", "G", "B", "A"});
     small.specmod().attribute("compression", "none");
     writeExr(small, dir + "/small.exr");
-    std::string bytes = bytesOf(dir + "/small.exr");
+    std::string bytes = fileBytes(dir + "/small.exr");
     for (const char* attribute : {"dataWindow", "displayWindow"}) {
         const std::string key = std::string(attribute) + '\0' + "box2i" + '\0';
         const size_t at = bytes.find(key);
@@ -160,7 +169,7 @@ std::string claimHugeWindow(const std::string& dir)
 TEST(HostileSizes, AHundredThousandSquareImageIsRefusedBeforeAllocation)
 {
     const std::string dir = scratchDir();
-    writeBytes(dir + "/huge.exr", claimHugeWindow(dir));
+    writeFileBytes(dir + "/huge.exr", claimHugeWindow(dir));
     const auto r = runFocustool({dir + "/huge.exr", "-o", dir + "/out.exr"}, {}, 10);
     ASSERT_FALSE(r.timedOut);
     EXPECT_EQ(r.exitCode, 1) << r.err;
@@ -221,10 +230,10 @@ TEST(HostileSizes, ADeepChunkClaimingATerabyteOfSamplesIsRefused)
     exr_chunk_info_t chunk{};
     ASSERT_EQ(exr_read_scanline_chunk_info(exr, 0, 0, &chunk), EXR_ERR_SUCCESS);
     exr_finish(&exr);
-    std::string bytes = bytesOf(dir + "/deep.exr");
+    std::string bytes = fileBytes(dir + "/deep.exr");
     const uint64_t terabyte = uint64_t(1) << 40;
     bytes.replace(chunk.sample_count_data_offset - 8, 8, reinterpret_cast<const char*>(&terabyte), 8);
-    writeBytes(dir + "/claim.exr", bytes);
+    writeFileBytes(dir + "/claim.exr", bytes);
     const auto r = runFocustool({dir + "/claim.exr", "-o", dir + "/out.exr"}, {}, 10);
     ASSERT_FALSE(r.timedOut);
     EXPECT_EQ(r.exitCode, 1) << r.err;
@@ -237,9 +246,9 @@ TEST(HostileFiles, TruncatedFilesFoldersAndDevicesAreOneLineErrors)
 {
     const std::string dir = scratchDir();
     writeExr(greyScene(), dir + "/in.exr");
-    const std::string whole = bytesOf(dir + "/in.exr");
-    writeBytes(dir + "/cut.exr", whole.substr(0, whole.size() / 2));
-    writeBytes(dir + "/text.exr", "not an image\n");
+    const std::string whole = fileBytes(dir + "/in.exr");
+    writeFileBytes(dir + "/cut.exr", whole.substr(0, whole.size() / 2));
+    writeFileBytes(dir + "/text.exr", "not an image\n");
     for (const std::string& input : {dir + "/cut.exr", dir + "/text.exr", dir, std::string("/dev/zero")}) {
         SCOPED_TRACE(input);
         const auto r = runFocustool({input, "-o", dir + "/out.exr"}, {}, 10);
@@ -248,21 +257,21 @@ TEST(HostileFiles, TruncatedFilesFoldersAndDevicesAreOneLineErrors)
         EXPECT_EQ(lines(r.err), 1) << r.err;
         EXPECT_NE(r.err.find(input), std::string::npos) << r.err;
     }
-    EXPECT_EQ(entries(dir), (std::vector<std::string>{"cut.exr", "in.exr", "text.exr"}));
+    EXPECT_EQ(folderEntries(dir), (std::vector<std::string>{"cut.exr", "in.exr", "text.exr"}));
 }
 
 TEST(HostileOutputs, AnOutputMayReplaceItsInput)
 {
     const std::string dir = scratchDir();
     writeExr(greyScene(), dir + "/frame.exr");
-    const std::string before = bytesOf(dir + "/frame.exr");
+    const std::string before = fileBytes(dir + "/frame.exr");
     const auto r = runFocustool({dir + "/frame.exr", kLens, "--defocus", "-o", dir + "/frame.exr"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(bytesOf(dir + "/frame.exr"), before);
+    EXPECT_NE(fileBytes(dir + "/frame.exr"), before);
     const OIIO::ImageBuf after = readBack(dir + "/frame.exr");
     EXPECT_EQ(after.spec().width, 48);
     EXPECT_NEAR(after.getchannel(24, 16, 0, 0), 0.5f, 1e-3f);
-    EXPECT_EQ(entries(dir), std::vector<std::string>{"frame.exr"});
+    EXPECT_EQ(folderEntries(dir), std::vector<std::string>{"frame.exr"});
 }
 
 TEST(HostileOutputs, UnwritablePlacesFailWithNothingLeftBehind)
@@ -276,8 +285,8 @@ TEST(HostileOutputs, UnwritablePlacesFailWithNothingLeftBehind)
         EXPECT_EQ(r.exitCode, 1) << r.err;
         EXPECT_EQ(lines(r.err), 1) << r.err;
     }
-    EXPECT_EQ(entries(dir), std::vector<std::string>{"folder"});
-    EXPECT_TRUE(entries(dir + "/folder").empty());
+    EXPECT_EQ(folderEntries(dir), std::vector<std::string>{"folder"});
+    EXPECT_TRUE(folderEntries(dir + "/folder").empty());
     EXPECT_FALSE(OIIO::Filesystem::exists("/proc/focus_out.exr"));
 }
 
@@ -288,16 +297,11 @@ TEST(HostileOutputs, AFullDiskLeavesNoPartialFile)
     OIIO::ImageBufAlgo::noise(noise, "uniform", 0.0f, 1.0f, false);
     writeExr(noise, dir + "/in.exr");
     // A file-size limit stands in for a full disk: the write fails partway through, as it would there.
-    rlimit previous{};
-    getrlimit(RLIMIT_FSIZE, &previous);
-    rlimit tight = previous;
-    tight.rlim_cur = 64 * 1024;
-    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
-    const auto r = runFocustool({dir + "/in.exr", "-o:type=float", dir + "/out.exr"});
-    setrlimit(RLIMIT_FSIZE, &previous);
+    const auto r = focus::test::runFocustoolWithFileSizeLimit({dir + "/in.exr", "-o:type=float", dir + "/out.exr"},
+                                                              64 * 1024);
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
-    EXPECT_EQ(entries(dir), std::vector<std::string>{"in.exr"});
+    EXPECT_EQ(folderEntries(dir), std::vector<std::string>{"in.exr"});
 }
 
 TEST(HostileThreads, OneAndTwoThreadsWriteTheSameBytes)
@@ -310,7 +314,7 @@ TEST(HostileThreads, OneAndTwoThreadsWriteTheSameBytes)
                                     {"SOURCE_DATE_EPOCH=1700000000"});
         ASSERT_EQ(r.exitCode, 0) << r.err;
     }
-    const std::string one = bytesOf(dir + "/out1.exr"), two = bytesOf(dir + "/out2.exr");
+    const std::string one = fileBytes(dir + "/out1.exr"), two = fileBytes(dir + "/out2.exr");
     EXPECT_FALSE(one.empty());
     EXPECT_TRUE(one == two) << "the outputs of 1 and 2 threads differ";
 }

@@ -9,7 +9,9 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +72,39 @@ RunResult runFocustool(const std::vector<std::string>& args, const std::vector<s
     r.err = slurp(dir + "/err.txt");
     OIIO::Filesystem::remove_all(dir);
     return r;
+}
+
+RunResult runFocustoolWithFileSizeLimit(const std::vector<std::string>& args, uint64_t limit_bytes)
+{
+    rlimit previous{};
+    getrlimit(RLIMIT_FSIZE, &previous);
+    rlimit tight = previous;
+    tight.rlim_cur = rlim_t(limit_bytes);
+    EXPECT_EQ(setrlimit(RLIMIT_FSIZE, &tight), 0);
+    RunResult r = runFocustool(args);
+    setrlimit(RLIMIT_FSIZE, &previous);
+    return r;
+}
+
+std::string fileBytes(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeFileBytes(const std::string& path, const std::string& bytes)
+{
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+std::vector<std::string> folderEntries(const std::string& dir)
+{
+    std::vector<std::string> files;
+    OIIO::Filesystem::get_directory_entries(dir, files);
+    for (std::string& f : files)
+        f = OIIO::Filesystem::filename(f);
+    std::sort(files.begin(), files.end());
+    return files;
 }
 
 std::string sharedDataDir()

@@ -1,5 +1,6 @@
 // Helpers shared by the tests: scratch folders, running focustool, the shared data folder.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,17 @@ struct RunResult {
 /// when timeout_s > 0, a time limit after which it is killed (so a hang fails a test instead of blocking it).
 RunResult runFocustool(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
                        int timeout_s = 0);
+
+/// runFocustool with the process's file-size limit (RLIMIT_FSIZE) at `limit_bytes`: a full disk, as far as the
+/// writes it makes can tell. SIGXFSZ is ignored by focustool, so a write past the limit fails with EFBIG.
+RunResult runFocustoolWithFileSizeLimit(const std::vector<std::string>& args, uint64_t limit_bytes);
+
+/// The bytes of the file at `path` ("" when it cannot be read), and a file of `bytes`.
+std::string fileBytes(const std::string& path);
+void writeFileBytes(const std::string& path, const std::string& bytes);
+
+/// The names of the entries of folder `dir`, hidden ones too, sorted.
+std::vector<std::string> folderEntries(const std::string& dir);
 
 /// ../shared/data beside the project, or "" when absent (tests then GTEST_SKIP with a message).
 std::string sharedDataDir();

@@ -288,6 +288,9 @@ bool writeFogGrid(const std::string& path, const std::string& gridName, const Im
                   const Imath::V3i& count, double voxelSize, const std::function<float(const Imath::V3d&)>& density,
                   std::string* error)
 {
+    AtomicFile file;  // first, so a destination that cannot be written is refused before the voxels are made
+    if (!file.create(path, error))
+        return false;
     initialiseOpenVdb();
     openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
     // Index (i, j, k) is the voxel centre corner + (i + ½, j + ½, k + ½)·voxelSize.
@@ -303,9 +306,6 @@ bool writeFogGrid(const std::string& path, const std::string& gridName, const Im
     grid->pruneGrid();  // uniform regions become tiles, as simulation output has them
     grid->setName(gridName);
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
-    AtomicFile file;
-    if (!file.create(path, error))
-        return false;
     try {
         AtomicFileStreambuf buffer(file);
         std::ostream stream(&buffer);
