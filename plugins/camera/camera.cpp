@@ -136,12 +136,22 @@ bool setLens(Session& s, const Modifiers& m, const std::optional<OIIO::ImageSpec
     const focus::Command* lensCommand = focus::CommandRegistry::global().find("--lens");
     if (!lensCommand)
         return s.fail("--camera: no --lens command to apply the modifiers");
-    s.lens = lens;
+    // --lens reads only its own modifiers and checks them as it checks its own, but its error is --camera's.
+    Session lensSession(s.out, s.err);
+    lensSession.lens = lens;
+    lensSession.verbosity = s.verbosity;
+    if (!lensCommand->run(lensSession, m, {})) {
+        const std::string& why = lensSession.error();
+        return s.fail("--camera: " + (OIIO::Strutil::starts_with(why, "--lens: ") ? why.substr(8) : why));
+    }
+    s.lens = lensSession.lens;
+    s.lensGiven = lensSession.lensGiven;
+    s.lensValuesGiven = lensSession.lensValuesGiven;
     for (focus::LensValue v : {focus::LensValue::FocalLength, focus::LensValue::FilmBack, focus::LensValue::FNumber,
                                focus::LensValue::FocusDistance})
         if (spec && std::find(lacking.begin(), lacking.end(), v) == lacking.end())
             s.lensValuesGiven.insert(v);  // the header gave it
-    return lensCommand->run(s, m, {});  // --lens reads only its own modifiers
+    return true;
 }
 
 bool runCamera(Session& s, const Modifiers& m, const std::vector<std::string>&)

@@ -10,6 +10,7 @@ constexpr int kMostSupersample = 16;
 bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::vector<std::string>&)
 {
     focus::SampleSceneOptions opt;
+    opt.maxMemory_bytes = s.maxMemory_bytes;
     std::string why;
     if (!m.getInt("width", opt.width, 1, focus::kMostImageSide_px, &why)
         || !m.getInt("height", opt.height, 1, focus::kMostImageSide_px, &why)
@@ -28,7 +29,8 @@ focus::CommandRegistrar sampleSceneCommand{focus::Command{
     "--samplescene", "", 0, "Push the bundled procedural RGBA+Z+id scene (spheres, floor, wall lights; depth in m)",
     {{"width", "pixels (default 960)"},
      {"height", "pixels (default 540)"},
-     {"supersample", "colour samples per pixel along each axis (default 2)"},
+     {"supersample", "colour samples per pixel along each axis, 1–16 (default 2; width × height × supersample² at "
+                     "most 2^30)"},
      {"focal", "pinhole focal length, mm (default 35)"},
      {"sensor", "film-back width, mm (default 36)"}},
     pushSampleScene}};

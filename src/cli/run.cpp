@@ -265,7 +265,8 @@ int runInvocations(const CommandLine& line, std::ostream& out, std::ostream& err
             if (!invocation.command->run(session, modifiers, invocation.args))
                 break;
         } catch (const std::bad_alloc&) {
-            session.fail(invocation.command->name + ": out of memory");
+            session.fail(invocation.command->name
+                         + ": out of memory: the machine could not supply the memory this command needed");
         } catch (const std::exception& e) {
             session.fail(invocation.command->name + ": internal error: " + e.what());
         }

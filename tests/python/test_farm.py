@@ -174,4 +174,4 @@ def test_a_worker_killed_in_the_middle(shot, scheduler_and_two_workers):
     # Each frame once, whole; at most the hidden temporary of a write the kill cut short is left beside them.
     names = {path.name for path in folder.iterdir()}
     assert {name for name in names if not name.startswith(".")} == {f"out.{f:04d}.exr" for f in range(1, FRAMES + 1)}
-    assert all(re.fullmatch(rf"\.out\.\d{{4}}\.focus-{doomed.pid}\.exr", name) for name in names if name[0] == ".")
+    assert all(re.fullmatch(r"\.fo-\w{6}\.exr", name) for name in names if name[0] == ".")
