@@ -53,6 +53,11 @@ add_library(focus_vdb OBJECT ${PROJECT_SOURCE_DIR}/src/volume/vdb/fog_grids.cpp)
 target_include_directories(focus_vdb PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(focus_vdb PRIVATE OpenVDB::openvdb OpenImageIO::OpenImageIO_Util Imath::Imath)
 target_compile_options(focus_vdb PRIVATE ${FOCUS_WARNINGS})
+if(FOCUS_SANITIZE OR FOCUS_FUZZ)
+  # TBB's concurrent_hash_map (inside OpenVDB's tree accessors, instantiated here) downcasts a sentinel pointer
+  # that UBSan reports as misaligned; that header code is not ours to change.
+  target_compile_options(focus_vdb PRIVATE -fno-sanitize=alignment)
+endif()
 target_link_libraries(focus PRIVATE focus_vdb $<LINK_ONLY:OpenVDB::openvdb>)
 
 # The shipped OCIO config, where the library looks for it beside itself: <libdir>/share/focus/configs in the

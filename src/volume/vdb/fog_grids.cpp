@@ -248,8 +248,9 @@ void FogProbe::activeSpans(const Imath::V3d& origin, const Imath::V3d& unitDirec
     spans.clear();
     if (!state_->intersector)
         return;
-    // A far end well beyond any scene but finite: the index-space ray rescales it by the inverse voxel size.
-    const VdbRay ray(toVdb(origin), toVdb(unitDirection), 0.0, 1e30);
+    // From just past the origin (OpenVDB asserts t0 > 0; Ray's own default start) to a far end well beyond any
+    // scene but finite: the index-space ray rescales it by the inverse voxel size.
+    const VdbRay ray(toVdb(origin), toVdb(unitDirection), openvdb::math::Delta<double>::value(), 1e30);
     Intersector& intersector = *state_->intersector;
     if (!intersector.setWorldRay(ray))
         return;
