@@ -35,7 +35,7 @@ foreach(stage ${FOCUS_STAGES})
   file(GLOB_RECURSE _stage_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${stage}/*.cpp)
   list(APPEND FOCUS_SOURCES ${_stage_sources})
 endforeach()
-list(FILTER FOCUS_SOURCES EXCLUDE REGEX "/src/volume/vdb/")
+list(FILTER FOCUS_SOURCES EXCLUDE REGEX "/src/volume/vdb/|/src/math/fftw/")
 add_library(focus SHARED ${FOCUS_SOURCES})
 add_library(focus::focus ALIAS focus)
 target_include_directories(focus PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -59,6 +59,12 @@ if(FOCUS_SANITIZE OR FOCUS_FUZZ)
   target_compile_options(focus_vdb PRIVATE -fno-sanitize=alignment)
 endif()
 target_link_libraries(focus PRIVATE focus_vdb $<LINK_ONLY:OpenVDB::openvdb>)
+# FFTW behind FftPlan (src/math/fftw/), where found (cmake/FocusDependencies.cmake).
+if(FOCUS_HAVE_FFTW)
+  target_sources(focus PRIVATE ${PROJECT_SOURCE_DIR}/src/math/fftw/fftw_plan.cpp)
+  target_compile_definitions(focus PRIVATE FOCUS_WITH_FFTW)
+  target_link_libraries(focus PRIVATE PkgConfig::FFTW3F)
+endif()
 
 # The shipped OCIO config, where the library looks for it beside itself: <libdir>/share/focus/configs in the
 # build tree, <prefix>/share/focus/configs (beside lib/) once installed.

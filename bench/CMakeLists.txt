@@ -10,3 +10,6 @@ foreach(src ${FOCUS_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE FOCUS_BENCH_SAMPLES="${PROJECT_SOURCE_DIR}/samples"
                                              FOCUS_BENCH_SHARED="${FOCUS_BENCH_DATA_DIR}")
 endforeach()
+# These two name the library's internal transform engine (src/math/fft_float.h).
+target_include_directories(fft_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(continuous_depth_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

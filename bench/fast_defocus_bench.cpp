@@ -12,7 +12,6 @@
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include <malloc.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,14 +19,15 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <map>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "accuracy.h"
 #include "bench_frames.h"
 #include "machine_scaling.h"
+#include "process_memory.h"
 #include "focus/defocus.h"
 #include "focus/image_io.h"
 #include "tuned_heap.h"
@@ -96,24 +96,7 @@ focus::Lens lensFor(double diameter_px)
     return focus::bench::benchLens(widest_px / diameter_px);
 }
 
-/// Resident and peak resident memory (bytes) from /proc; the peak restarts at writing "5" to clear_refs.
-struct Memory {
-    static double field(const char* name)
-    {
-        std::ifstream status("/proc/self/status");
-        for (std::string line; std::getline(status, line);)
-            if (line.rfind(name, 0) == 0)
-                return std::stod(line.substr(std::string(name).size())) * 1024.0;
-        return 0.0;
-    }
-    static double restart()
-    {
-        malloc_trim(0);
-        std::ofstream("/proc/self/clear_refs") << "5";
-        return field("VmRSS:");
-    }
-    static double peak() { return field("VmHWM:"); }
-};
+using focus::bench::Memory;
 
 struct Case {
     bool deep;
@@ -144,15 +127,7 @@ struct Result {
 std::vector<Result> results;
 std::map<std::tuple<bool, int, double>, OIIO::ImageBuf> references;  ///< the scatter's output per input
 
-/// Colour RMSE and largest error of `image` against `reference`, over the reference's mean colour.
-std::pair<double, double> accuracy(const OIIO::ImageBuf& image, const OIIO::ImageBuf& reference)
-{
-    const OIIO::ROI rgb(reference.xbegin(), reference.xend(), reference.ybegin(), reference.yend(), 0, 1, 0, 3);
-    const auto stats = OIIO::ImageBufAlgo::computePixelStats(reference, rgb);
-    const double mean = (stats.avg[0] + stats.avg[1] + stats.avg[2]) / 3.0;
-    const auto cmp = OIIO::ImageBufAlgo::compare(image, reference, 0.0f, 0.0f, rgb);
-    return {cmp.rms_error / mean, cmp.maxerror / mean};
-}
+using focus::bench::accuracy;
 
 const OIIO::ImageBuf& inputOf(const Case& c) { return c.deep ? deepFrame() : focus::bench::frame(kWidth, kHeight); }
 

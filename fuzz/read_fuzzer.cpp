@@ -3,7 +3,7 @@
 // written to a file named .exr, so it takes the OpenEXR path whatever its bytes.
 //
 // Build: cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DFOCUS_FUZZ=ON && cmake --build build-asan
-// Run (CI does one minute, .ci/sanitize): mkdir -p /tmp/corpus && build-asan/focus_read_fuzzer
+// Run (CI runs a fixed count of inputs, .ci/sanitize): mkdir -p /tmp/corpus && build-asan/focus_read_fuzzer
 //   -max_total_time=3600 -timeout=10 /tmp/corpus samples ../shared/data/openexr-images/deep tests/data
 // A crash it finds goes to tests/data/ as a regression file; tests/image_io_test.cpp reads every file there.
 #include <OpenImageIO/filesystem.h>

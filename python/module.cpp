@@ -195,7 +195,7 @@ StackInput arrayInput(py::handle value, const py::object& channels)
     spec.z_channel = indexOf("Z");
     auto buf = std::make_shared<OIIO::ImageBuf>(spec, const_cast<void*>(array.data()), array.strides(1),
                                                 array.strides(0));
-    return {{buf, "array"}, array};
+    return {{buf, "array", {}}, array};
 }
 
 StackInput stackInput(py::handle value, const py::object& channels)
@@ -205,7 +205,7 @@ StackInput stackInput(py::handle value, const py::object& channels)
             throw py::value_error("channels= names a NumPy array's channels; an ImageBuf has its own");
         OIIO::ImageBuf* buf = value.cast<OIIO::ImageBuf*>();
         const std::string name = buf->name().empty() ? std::string("image") : std::string(buf->name());
-        return {{std::shared_ptr<OIIO::ImageBuf>(buf, [](OIIO::ImageBuf*) {}), name}, py::none()};
+        return {{std::shared_ptr<OIIO::ImageBuf>(buf, [](OIIO::ImageBuf*) {}), name, {}}, py::none()};
     }
     if (py::isinstance<py::array>(value))
         return arrayInput(value, channels);

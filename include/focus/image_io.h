@@ -3,11 +3,15 @@
 // at all.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include <OpenImageIO/imagebuf.h>
 
 namespace focus {
+
+/// Channel name → the type a file stores it in.
+using ChannelTypes = std::map<std::string, OIIO::TypeDesc>;
 
 /// The memory a read may use when the caller sets no limit: half the physical memory, room for a frame's input,
 /// its output and the work between beside the machine's other jobs.
@@ -38,10 +42,19 @@ bool readImage(const std::string& path, OIIO::ImageBuf& dst, std::string* error,
 /// OpenEXR), then renamed over `path`, so a reader never sees a partial file and a failure (a full disk, a
 /// quota) leaves `path` as it was and nothing beside it. `path` may be the file `src` was read from; it may not
 /// be a folder, a device or a pipe, and its extension chooses the format. `dataFormat` is an OIIO type name
-/// ("half", "float", "uint8", …) or empty for the format's natural choice (half for EXR, uint8 for PNG); a
-/// type the format cannot hold is refused. False with a one-line *error naming `path`.
+/// ("half", "float", "uint8", …) given to every channel, or empty: then an OpenEXR file keeps each channel named
+/// in `keepTypes` in its type there (an input's, channelTypesOf()) and stores the others as outputChannelType()
+/// says, and other formats take their natural choice (uint8 for PNG). A type the format cannot hold is refused.
+/// False with a one-line *error naming `path`.
 bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, std::string* error,
-                          const std::string& dataFormat = "");
+                          const std::string& dataFormat = "", const ChannelTypes* keepTypes = nullptr);
+
+/// The type an OpenEXR file stores each channel of `spec` in, by channel name: what a write keeps.
+ChannelTypes channelTypesOf(const OIIO::ImageSpec& spec);
+
+/// The OpenEXR type of a channel no input names: float for depth and the other data passes (isDataChannel:
+/// Blender's far depth of 1e10 is infinite in half, and ids lose their integers above 2048), half for light.
+OIIO::TypeDesc outputChannelType(const std::string& channelName);
 
 /// Deletes the temporary file writeImageAtomically() or writeFogShape() is writing, if any. Async-signal-safe:
 /// for a handler of SIGTERM and the like, so a killed process leaves no partial file behind either.

@@ -63,7 +63,7 @@ bool readInput(Session& s, const Modifiers& m, const Args& args)
     if (!convertInPlace(s, *buf, from, "scene_linear", path))
         return false;
     s.info("read " + path + " (" + from + " -> scene_linear)");
-    s.stack.push_back({buf, path});
+    s.stack.push_back({buf, path, focus::channelTypesOf(buf->nativespec())});
     return true;
 }
 
@@ -98,6 +98,18 @@ void dateReproducibly(OIIO::ImageSpec& spec)
         spec.attribute("DateTime", text);
 }
 
+/// Who made the file, as oiiotool records it: Software, and the command line appended to ImageHistory.
+void recordSoftware(const Session& s, OIIO::ImageSpec& spec)
+{
+    if (!s.softwareAttributes)
+        return;
+    spec.attribute("Software", "focustool " PROJECT_VERSION_STRING);
+    if (s.commandLine.empty())
+        return;
+    const std::string history = spec.get_string_attribute("ImageHistory");
+    spec.attribute("ImageHistory", history.empty() ? s.commandLine : history + "\n" + s.commandLine);
+}
+
 bool writeOutput(Session& s, const Modifiers& m, const Args& args)
 {
     const std::string& path = args.at(0);
@@ -105,6 +117,7 @@ bool writeOutput(Session& s, const Modifiers& m, const Args& args)
     if (!top)
         return false;
     OIIO::ImageBuf out = *top->buf;
+    recordSoftware(s, out.specmod());
     dateReproducibly(out.specmod());
     std::string to = m.get("colorspace", s.outputColorSpace);
     s.outputColorSpace.clear();
@@ -115,7 +128,7 @@ bool writeOutput(Session& s, const Modifiers& m, const Args& args)
     if (!convertInPlace(s, out, "scene_linear", to, path))
         return false;
     std::string why;
-    if (!focus::writeImageAtomically(out, path, &why, m.get("type")))
+    if (!focus::writeImageAtomically(out, path, &why, m.get("type"), &top->fileTypes))
         return s.fail(why);
     s.info("wrote " + path + " (" + to + ")");
     return true;
@@ -200,7 +213,8 @@ CommandRegistrar readCommand{Command{"-i", "FILE", 1, "Read an image onto the st
                                      readInput}};
 CommandRegistrar writeCommand{
     Command{"-o", "FILE", 1, "Write the top image (atomically: temporary file, then rename)",
-            {{"type", "pixel data type: half (EXR default), float, uint8, uint16"},
+            {{"type", "pixel data type of every channel: half, float, uint8, uint16 (EXR default: each channel "
+                      "as its input stored it, else half for light and float for depth and data)"},
              {"colorspace", "encode for this colour space (as --tocolorspace)"}},
             writeOutput, /*wholeFrame=*/false, /*writesFiles=*/true}};
 CommandRegistrar infoCommand{Command{"--info", "", 0, "Print the top image's size, channels and camera", {}, printInfo}};

@@ -25,7 +25,7 @@ bool mosaicCommand(focus::Session& s, const focus::Modifiers& m, const std::vect
     if (!focus::mosaic(*sheet, images, columns, pad, s.nthreads))
         return s.fail("--mosaic: " + sheet->geterror());
     s.stack.resize(s.stack.size() - size_t(count));
-    s.stack.push_back({sheet, "mosaic"});
+    s.stack.push_back({sheet, "mosaic", {}});
     return true;
 }
 

@@ -49,7 +49,7 @@ bool pushPsfPlot(focus::Session& s, const focus::Modifiers& m, const std::vector
     auto buf = std::make_shared<OIIO::ImageBuf>();
     if (!focus::plotLommelProfiles(*buf, u, vmax, width, height, s.maxMemory_bytes))
         return s.fail("--psfplot: " + buf->geterror());
-    s.stack.push_back({buf, "psfplot"});
+    s.stack.push_back({buf, "psfplot", {}});
     return true;
 }
 

@@ -105,7 +105,7 @@ bool renderScene(Session& s, const Modifiers& m, const Args&)
                                       scene->source, mode, image->spec().width, image->spec().height,
                                       stats.cameraRays, stats.shadowRays, stats.seconds,
                                       stats.seconds > 0 ? rays / stats.seconds : 0.0));
-    s.stack.push_back({image, scene->source + " (" + mode + ")"});
+    s.stack.push_back({image, scene->source + " (" + mode + ")", {}});
     return true;
 }
 

@@ -21,7 +21,7 @@ bool pushSampleScene(focus::Session& s, const focus::Modifiers& m, const std::ve
     auto buf = std::make_shared<OIIO::ImageBuf>();
     if (!focus::renderSampleScene(*buf, opt, s.nthreads))
         return s.fail("--samplescene: " + buf->geterror());
-    s.stack.push_back({buf, "samplescene"});
+    s.stack.push_back({buf, "samplescene", {}});
     return true;
 }
 

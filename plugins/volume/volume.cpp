@@ -100,7 +100,7 @@ bool vdbDeep(Session& s, const Modifiers& m, const Args&)
                                       options.step > 0.0 ? options.step : 0.5 * volume.voxelSize));
     if (fromStack)
         s.stack.pop_back();  // the volume as OIIO read it gives way to its samples
-    s.stack.push_back({image, path + " (deep)"});
+    s.stack.push_back({image, path + " (deep)", {}});
     return true;
 }
 

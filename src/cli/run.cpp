@@ -33,6 +33,7 @@ namespace {
 struct GlobalOptions {
     int verbosity = 1;                        ///< -q 0, -v 2
     bool stats = false;                       ///< --stats
+    bool softwareAttributes = true;           ///< --nosoftwareattrib clears it
     std::optional<std::string> threads;       ///< --threads N, as given
     std::optional<std::string> maxmem;        ///< --maxmem SIZE, as given
     std::optional<std::string> frames;        ///< --frames LIST, as given
@@ -52,6 +53,7 @@ struct Invocation {
 struct SessionSettings {
     int verbosity = 1;
     bool stats = false;
+    bool softwareAttributes = true;
     int nthreads = 0;
     uint64_t maxMemory_bytes = 0;
 };
@@ -149,6 +151,7 @@ bool settingsOf(const GlobalOptions& options, SessionSettings& settings, std::st
 {
     settings.verbosity = options.verbosity;
     settings.stats = options.stats;
+    settings.softwareAttributes = options.softwareAttributes;
     if (options.threads && !parseThreadCount(*options.threads, settings.nthreads)) {
         *error = "--threads " + *options.threads + " is not a number of threads (0 = all cores, at most "
                  + std::to_string(kMostThreads) + ")";
@@ -189,6 +192,9 @@ void declareArguments(OIIO::ArgParse& ap, const CommandRegistry& registry, Comma
         .help("Print one JSON object per command that measures its work (--refocus: image_samples, lens_rays, "
               "seconds) on stdout")
         .action([&o](OIIO::cspan<const char*>) { o.stats = true; });
+    ap.arg("--nosoftwareattrib")
+        .help("Do not write Software and the command line (ImageHistory) into the outputs' headers (as oiiotool)")
+        .action([&o](OIIO::cspan<const char*>) { o.softwareAttributes = false; });
     auto once = [&repeated](std::optional<std::string>& value) {
         return [&value, &repeated](OIIO::cspan<const char*> a) {
             if (value && repeated.empty())
@@ -248,11 +254,25 @@ bool flushed(std::ostream& out, std::string* error)
     return false;
 }
 
+/// The words the user typed for `invocation`: a bare input is its file name alone.
+std::vector<std::string> commandWords(const Invocation& invocation)
+{
+    std::vector<std::string> words;
+    if (invocation.word != "-i" || invocation.args.empty())
+        words.push_back(invocation.word);
+    words.insert(words.end(), invocation.args.begin(), invocation.args.end());
+    return words;
+}
+
 /// Runs the line's commands in order on a fresh Session; the first that fails ends it, its error printed after
 /// `label` ("frame 1001: " in a sequence). Returns the exit status.
 int runInvocations(const CommandLine& line, std::ostream& out, std::ostream& err, const std::string& label = "")
 {
     Session session(out, err);
+    session.softwareAttributes = line.settings.softwareAttributes;
+    session.commandLine = "focustool";
+    for (const Invocation& invocation : line.invocations)
+        session.commandLine += " " + OIIO::Strutil::join(commandWords(invocation), " ");
     session.verbosity = line.settings.verbosity;
     session.stats = line.settings.stats;
     session.nthreads = line.settings.nthreads;

@@ -211,7 +211,7 @@ SlabPlan planSlab(const LayerJob& job, const KernelIndex& index, const TileGrid&
     }
     if (plan.keyOfKernel.empty())
         return plan;
-    plan.fft = std::make_unique<FftPlan>(fftSize(kTile_px + 2 * plan.radius));
+    plan.fft = FftPlan::make(fftSize(kTile_px + 2 * plan.radius));
     plan.spectra.resize(plan.keyOfKernel.size());
     OIIO::parallel_for(int64_t(0), int64_t(plan.spectra.size()), [&](int64_t k) {
         const int key = plan.keyOfKernel[size_t(k)];

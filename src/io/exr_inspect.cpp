@@ -1,5 +1,6 @@
 #include "io/exr_inspect.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -158,6 +159,26 @@ bool ExrInspector::describePart(ExrHeader& header, std::string* error)
     header.pixelBytes = 0;
     for (int c = 0; c < channels->num_channels; ++c)
         header.pixelBytes += channelBytes(channels->entries[c].pixel_type);
+    header.tileWidth = header.tileHeight = 0;
+    if (tiled_) {
+        uint32_t tileWidth = 0, tileHeight = 0;
+        exr_tile_level_mode_t levels{};
+        exr_tile_round_mode_t rounding{};
+        if (exr_result_t rv = exr_get_tile_descriptor(context_, part_, &tileWidth, &tileHeight, &levels, &rounding);
+            rv != EXR_ERR_SUCCESS)
+            return fail(rv, error);
+        header.tileWidth = tileWidth;
+        header.tileHeight = tileHeight;
+        // A tile larger than its image is legal (64² tiles on a 19×13 image), but the decoders allocate whole
+        // tiles: a side past both the image's and any a writer uses is a damaged header, refused before that.
+        constexpr int64_t kMostTileSide_px = 8192;
+        if (std::max<int64_t>(tileWidth, 0) > std::max(header.width, kMostTileSide_px)
+            || std::max<int64_t>(tileHeight, 0) > std::max(header.height, kMostTileSide_px))
+            return fail("the header claims tiles of " + std::to_string(tileWidth) + " x " + std::to_string(tileHeight)
+                            + " pixels on an image of " + std::to_string(header.width) + " x "
+                            + std::to_string(header.height),
+                        error);
+    }
     return true;
 }
 

@@ -16,6 +16,8 @@ struct ExrHeader {
     int64_t height = 0;
     int channels = 0;
     uint64_t pixelBytes = 0;  ///< one pixel (deep: one sample) of every channel, in the file's own types
+    int64_t tileWidth = 0;    ///< tiled parts: one tile, pixels, as the header claims it (0 for scanlines)
+    int64_t tileHeight = 0;
 };
 
 /// True when the file at `path` starts with OpenEXR's magic number.

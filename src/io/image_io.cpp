@@ -7,7 +7,9 @@
 #include <OpenImageIO/sysutil.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "focus/defocus.h"
 #include "io/atomic_file.h"
 #include "io/exr_inspect.h"
 #include "io/input_file.h"
@@ -42,26 +44,45 @@ bool failWith(const std::string& path, const std::string& why, std::string* erro
 
 /// What reading takes at its peak: flat, the float pixels plus at most a copy in the file's own types on the
 /// way; deep, OIIO's per-pixel sample counts and offsets, OpenEXR's per-pixel channel pointers, and the samples
-/// both decoded and stored. In double: the claims of damaged files overflow 64 bits.
-double readMemory_bytes(bool deep, int64_t width, int64_t height, int channels, uint64_t nativePixelBytes,
-                        uint64_t sampleBytes)
+/// both decoded and stored. A tiled file adds its tiles: OIIO reads the tile-aligned region, and OpenEXR holds a
+/// few whole tiles (packed and unpacked) whatever the image's size, so a header claiming huge tiles on a small
+/// image is refused here rather than allocated. In double: the claims of damaged files overflow 64 bits.
+double readMemory_bytes(const detail::ExrHeader& h, uint64_t sampleBytes)
 {
-    const double pixels = double(width) * double(height);
-    if (deep)
-        return pixels * (12.0 + 8.0 * channels) + 2.0 * double(sampleBytes);
-    return pixels * (4.0 * channels + double(nativePixelBytes));
+    const double pixels = double(h.width) * double(h.height);
+    const bool tiled = h.tileWidth > 0 && h.tileHeight > 0;
+    const double tilePixels = tiled ? double(h.tileWidth) * double(h.tileHeight) : 0.0;
+    if (h.deep)
+        return (pixels + 4.0 * tilePixels) * (12.0 + 8.0 * h.channels) + 2.0 * double(sampleBytes);
+    const auto alignedTo = [](int64_t size, int64_t tile) { return std::ceil(double(size) / double(tile)) * tile; };
+    const double nativePixels = tiled ? alignedTo(h.width, h.tileWidth) * alignedTo(h.height, h.tileHeight) : pixels;
+    return pixels * 4.0 * h.channels + (nativePixels + 4.0 * tilePixels) * double(h.pixelBytes);
 }
 
-bool checkMemory(double needed_bytes, uint64_t maxMemory_bytes, int64_t width, int64_t height, int channels,
-                 std::string* error)
+bool checkMemory(const detail::ExrHeader& h, double needed_bytes, uint64_t maxMemory_bytes, std::string* error)
 {
-    const std::string problem = memoryLimitProblem(
-        OIIO::Strutil::fmt::format("reading it ({} x {}, {} channel{})", width, height, channels,
-                                   channels == 1 ? "" : "s"),
-        needed_bytes, maxMemory_bytes);
+    std::string what = OIIO::Strutil::fmt::format("reading it ({} x {}, {} channel{}", h.width, h.height,
+                                                  h.channels, h.channels == 1 ? "" : "s");
+    if (h.tileWidth > 0 && h.tileHeight > 0)
+        what += OIIO::Strutil::fmt::format(", in tiles of {} x {}", h.tileWidth, h.tileHeight);
+    const std::string problem = memoryLimitProblem(what + ")", needed_bytes, maxMemory_bytes);
     if (!problem.empty() && error)
         *error = problem;
     return problem.empty();
+}
+
+/// The header facts readMemory_bytes() weighs, for a file of another format as OIIO describes it.
+detail::ExrHeader footprintOf(const OIIO::ImageSpec& spec)
+{
+    detail::ExrHeader h;
+    h.deep = spec.deep;
+    h.width = spec.width;
+    h.height = spec.height;
+    h.channels = spec.nchannels;
+    h.pixelBytes = spec.pixel_bytes(true);
+    h.tileWidth = spec.tile_width;
+    h.tileHeight = spec.tile_height;
+    return h;
 }
 
 bool isExrByName(const std::string& path) { return OIIO::Strutil::iends_with(path, ".exr"); }
@@ -74,8 +95,7 @@ bool checkExr(const std::string& path, int subimage, uint64_t maxMemory_bytes, s
     detail::ExrHeader h;
     uint64_t decodedBytes = 0;
     const auto fits = [&](uint64_t sampleBytes) {
-        return checkMemory(readMemory_bytes(h.deep, h.width, h.height, h.channels, h.pixelBytes, sampleBytes),
-                           maxMemory_bytes, h.width, h.height, h.channels, error);
+        return checkMemory(h, readMemory_bytes(h, sampleBytes), maxMemory_bytes, error);
     };
     return exr.open(path, subimage, h, error) && fits(0) && exr.checkChunks(&decodedBytes, error)
            && (!h.deep || fits(decodedBytes));
@@ -122,9 +142,8 @@ bool checkImageFile(const std::string& path, int subimage, uint64_t maxMemory_by
     OIIO::ImageSpec read;
     if (!readSpec(path, subimage, exr, read, &why))
         return failWith(path, why, error);
-    if (!exr
-        && !checkMemory(readMemory_bytes(read.deep, read.width, read.height, read.nchannels, read.pixel_bytes(true), 0),
-                        limit, read.width, read.height, read.nchannels, &why))
+    if (const detail::ExrHeader footprint = footprintOf(read);
+        !exr && !checkMemory(footprint, readMemory_bytes(footprint, 0), limit, &why))
         return failWith(path, why, error);
     if (spec)
         *spec = read;
@@ -193,14 +212,24 @@ bool writesThroughProxy(const OIIO::ImageOutput& out)
     return out.supports("ioproxy") && std::string(out.format_name()) != "tiff";
 }
 
-/// ImageBuf::write's spec for `src`: scanlines, the requested type or else the pixels' native ones.
-OIIO::ImageSpec outputSpec(const OIIO::ImageBuf& src, OIIO::TypeDesc format)
+/// ImageBuf::write's spec for `src`: scanlines, and the requested type; without one, for OpenEXR each channel's
+/// kept or chosen type (writeImageAtomically), for other formats the pixels' native ones.
+OIIO::ImageSpec outputSpec(const OIIO::ImageBuf& src, OIIO::TypeDesc format, bool exr, const ChannelTypes* keep)
 {
     OIIO::ImageSpec spec = src.spec();
     spec.tile_width = spec.tile_height = spec.tile_depth = 0;
+    spec.channelformats.clear();
     if (format != OIIO::TypeUnknown) {
         spec.set_format(format);
-        spec.channelformats.clear();
+    } else if (exr) {
+        std::vector<OIIO::TypeDesc> types;
+        for (const std::string& name : spec.channelnames) {
+            const auto kept = keep ? keep->find(name) : ChannelTypes::const_iterator{};
+            types.push_back(keep && kept != keep->end() ? kept->second : outputChannelType(name));
+        }
+        spec.set_format(types.empty() ? OIIO::TypeHalf : types.front());
+        if (std::any_of(types.begin(), types.end(), [&](OIIO::TypeDesc t) { return t != types.front(); }))
+            spec.channelformats = types;
     } else {
         spec.set_format(src.nativespec().format);
         spec.channelformats = src.nativespec().channelformats;
@@ -229,8 +258,21 @@ std::string problemReadingBack(const std::string& path, const OIIO::ImageSpec& w
 
 }  // namespace
 
+ChannelTypes channelTypesOf(const OIIO::ImageSpec& spec)
+{
+    ChannelTypes types;
+    for (int c = 0; c < spec.nchannels; ++c)
+        types[spec.channel_name(c)] = spec.channelformat(c);
+    return types;
+}
+
+OIIO::TypeDesc outputChannelType(const std::string& channelName)
+{
+    return isDataChannel(channelName) ? OIIO::TypeFloat : OIIO::TypeHalf;
+}
+
 bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, std::string* error,
-                          const std::string& dataFormat)
+                          const std::string& dataFormat, const ChannelTypes* keepTypes)
 {
     OIIO::TypeDesc format = dataFormat.empty() ? OIIO::TypeUnknown : OIIO::TypeDesc(dataFormat);
     if (!dataFormat.empty() && format == OIIO::TypeUnknown)
@@ -248,10 +290,8 @@ bool writeImageAtomically(const OIIO::ImageBuf& src, const std::string& path, st
                                                              "they hold is {}",
                                                              out->format_name(), format, dataFormat, stored),
                             error);
-    } else if (isExrByName(path)) {
-        format = OIIO::TypeHalf;
     }
-    const OIIO::ImageSpec spec = outputSpec(src, format);
+    const OIIO::ImageSpec spec = outputSpec(src, format, isExrByName(path), keepTypes);
     detail::AtomicFileProxy proxy(file);
     if (writesThroughProxy(*out))
         out->set_ioproxy(&proxy);

@@ -2,7 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
+
+#ifdef FOCUS_WITH_FFTW
+#include "math/fftw/fftw_plan.h"
+#endif
 
 namespace focus::detail {
 
@@ -54,6 +61,25 @@ void butterfly(Cf (*v)[B], int R)
     }
 }
 
+/// The built-in transform: Stockham autosort (no bit reversal), radices 4, 2, 3, 5, the twiddles computed once
+/// per plan. A 2-D transform takes its rows and columns four at a time, each of the four a lane of the stages'
+/// innermost loops.
+class StockhamFft final : public FftPlan {
+public:
+    explicit StockhamFft(int n);
+    void forward(Cf* data, Cf* scratch) const override { batch<1>(data, scratch); }
+
+private:
+    /// B transforms at once, element i of transform b at data[i·B + b]; scratch holds B·n values.
+    template <int B>
+    void batch(Cf* data, Cf* scratch) const;
+    void rows(Cf* data, Cf* scratch, int y0, int y1, const uint8_t* rowNonzero) const override;
+    void columns(Cf* data, Cf* scratch) const override;
+
+    std::vector<int> radices_;
+    std::vector<Cf> twiddles_;  ///< per stage, e^(−2πi r k / (Ns R)) at [k R + r]
+};
+
 }  // namespace
 
 int fftSize(int atLeast)
@@ -64,7 +90,40 @@ int fftSize(int atLeast)
     return n;
 }
 
-FftPlan::FftPlan(int n) : n_(n)
+bool haveFftw()
+{
+#ifdef FOCUS_WITH_FFTW
+    return true;
+#else
+    return false;
+#endif
+}
+
+FftEngine defaultFftEngine() { return haveFftw() ? FftEngine::Fftw : FftEngine::Builtin; }
+
+const char* fftEngineName(FftEngine engine)
+{
+#ifdef FOCUS_WITH_FFTW
+    if (engine == FftEngine::Fftw)
+        return fftwVersion();
+#endif
+    return engine == FftEngine::Fftw ? "FFTW (not in this build)" : "built-in";
+}
+
+std::unique_ptr<FftPlan> FftPlan::make(int n, FftEngine engine)
+{
+    if (withoutFactors(n) != 1)
+        throw std::invalid_argument("FftPlan: size " + std::to_string(n) + " is not a product of 2s, 3s and 5s");
+#ifdef FOCUS_WITH_FFTW
+    if (engine == FftEngine::Fftw)
+        return makeFftwPlan(n);
+#endif
+    if (engine == FftEngine::Fftw)
+        throw std::invalid_argument("FftPlan: this build has no FFTW");
+    return std::make_unique<StockhamFft>(n);
+}
+
+StockhamFft::StockhamFft(int n) : FftPlan(n)
 {
     for (int rest = n; rest > 1;)
         for (int R : {4, 2, 3, 5})
@@ -83,7 +142,7 @@ FftPlan::FftPlan(int n) : n_(n)
 }
 
 template <int B>
-void FftPlan::batch(Cf* data, Cf* scratch) const
+void StockhamFft::batch(Cf* data, Cf* scratch) const
 {
     // Stockham: stage with radix R after sub-transforms of size Ns reads x[j + r·n/R] and writes the R outputs
     // of butterfly j (k = j mod Ns) to y[(j/Ns)·Ns·R + k + r·Ns]; element i of lane b lies at [i·B + b].
@@ -118,8 +177,6 @@ void FftPlan::batch(Cf* data, Cf* scratch) const
         std::copy(x, x + size_t(n_) * B, data);
 }
 
-void FftPlan::forward(Cf* data, Cf* scratch) const { batch<1>(data, scratch); }
-
 void FftPlan::forward2d(Cf* data, Cf* scratch, const uint8_t* rowNonzero) const
 {
     rows(data, scratch, 0, n_, rowNonzero);
@@ -132,7 +189,7 @@ void FftPlan::forward2dRows(Cf* data, Cf* scratch, int y0, int y1) const
     rows(data, scratch, std::max(0, y0), std::min(n_, y1), nullptr);
 }
 
-void FftPlan::rows(Cf* data, Cf* scratch, int y0, int y1, const uint8_t* rowNonzero) const
+void StockhamFft::rows(Cf* data, Cf* scratch, int y0, int y1, const uint8_t* rowNonzero) const
 {
     const size_t n = size_t(n_);
     // kBatch rows at a time, each gathered as a lane of the block (a transpose), transformed and put back.
@@ -158,7 +215,7 @@ void FftPlan::rows(Cf* data, Cf* scratch, int y0, int y1, const uint8_t* rowNonz
     }
 }
 
-void FftPlan::columns(Cf* data, Cf* scratch) const
+void StockhamFft::columns(Cf* data, Cf* scratch) const
 {
     const size_t n = size_t(n_);
     // kBatch neighbouring columns at a time: a row's kBatch values are one lane each, copied contiguously.

@@ -56,6 +56,27 @@ TEST(DeepCli, DeepMergeNeedsTwoDeepImages)
     EXPECT_NE(r.err.find("not a deep image"), std::string::npos) << r.err;
 }
 
+TEST(DeepCli, DeepMergeKeepsTheCameraAndNamesChannelsThatDiffer)
+{
+    const std::string dir = scratchDir();
+    auto r = runFocustool({"--scene", sample("edges.json"), "--render:mode=deep:hits=all:width=24:height=16",
+                           "-o:type=float", dir + "/deep.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runFocustool({dir + "/deep.exr", dir + "/deep.exr", "--deepmerge", "-o", dir + "/merged.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const OIIO::ImageSpec merged = readBack(dir + "/merged.exr").spec(), pass = readBack(dir + "/deep.exr").spec();
+    for (const char* name : {"focalLength", "worldToCamera", "worldToNDC", "focus:sensorWidth"}) {
+        ASSERT_NE(pass.find_attribute(name), nullptr) << name;
+        const OIIO::ParamValue* kept = merged.find_attribute(name);
+        ASSERT_NE(kept, nullptr) << name;
+        EXPECT_EQ(merged.metadata_val(*kept), pass.metadata_val(*pass.find_attribute(name))) << name;
+    }
+    r = runFocustool({dir + "/deep.exr", dir + "/deep.exr", "--ch", "R,G,B,A,Z", "--deepmerge"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("only in the first: ZBack"), std::string::npos) << r.err;
+}
+
 TEST(DeepCli, FlattenIsOiiosFlattenAndRefusesFlatImages)
 {
     const std::string dir = scratchDir();

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +33,47 @@ TEST(DefocusCli, RefocusesTheSampleScene)
                                                   OIIO::ImageBufAlgo::channels(dof, 3, {0, 1, 2}), 0.0f, 0.0f);
     EXPECT_GT(diff.maxerror, 0.1);
     EXPECT_TRUE(OIIO::Filesystem::exists(dir + "/dof.png"));
+}
+
+TEST(DefocusCli, OutputsKeepTheInputsChannelTypesAndSayWhoMadeThem)
+{
+    // Half light, float depth with Blender's far value and an id past half's range (both infinite in half).
+    const std::string dir = scratchDir(), in = dir + "/render.exr";
+    OIIO::ImageSpec spec(16, 8, 6, OIIO::TypeFloat);
+    spec.channelnames = {"R", "G", "B", "A", "Z", "IndexOB.X"};
+    spec.channelformats = {OIIO::TypeHalf, OIIO::TypeHalf, OIIO::TypeHalf, OIIO::TypeHalf, OIIO::TypeFloat,
+                           OIIO::TypeFloat};
+    OIIO::ImageBuf render(spec);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 16; ++x) {
+            const float pixel[6] = {0.5f, 0.25f, float(x) / 16, 1.0f, x < 8 ? 2.0f : 1e10f, float(x < 8 ? 3 : 70000)};
+            render.setpixel(x, y, pixel);
+        }
+    ASSERT_TRUE(render.write(in));
+    auto r = runFocustool({in, "--lens:focal=50:fstop=2:focus=2:sensor=36", "--defocus", "-o", dir + "/out.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const OIIO::ImageBuf out = readBack(dir + "/out.exr");
+    const OIIO::ImageSpec& written = out.nativespec();
+    ASSERT_EQ(written.channelnames, spec.channelnames);
+    for (int c = 0; c < 6; ++c)
+        EXPECT_EQ(written.channelformat(c), spec.channelformats[size_t(c)]) << written.channelnames[size_t(c)];
+    float far[6];
+    out.getpixel(15, 4, far, 6);
+    EXPECT_EQ(far[4], 1e10f);
+    EXPECT_EQ(far[5], 70000.0f);
+    EXPECT_TRUE(OIIO::Strutil::starts_with(written.get_string_attribute("Software"), "focustool "))
+        << written.get_string_attribute("Software");
+    EXPECT_NE(written.get_string_attribute("ImageHistory").find("--defocus -o " + dir + "/out.exr"), std::string::npos)
+        << written.get_string_attribute("ImageHistory");
+    // Made here, with no input's types: light in half, depth and data in float; -o:type= forces one type.
+    r = runFocustool({"--samplescene:width=16:height=8", "-o", dir + "/scene.exr", "-o:type=float", dir + "/all.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const OIIO::ImageSpec scene = readBack(dir + "/scene.exr").nativespec(), all = readBack(dir + "/all.exr").nativespec();
+    EXPECT_EQ(scene.channelformat(scene.channelindex("R")), OIIO::TypeHalf);
+    EXPECT_EQ(scene.channelformat(scene.channelindex("Z")), OIIO::TypeFloat);
+    EXPECT_EQ(scene.channelformat(scene.channelindex("id")), OIIO::TypeFloat);
+    for (int c = 0; c < all.nchannels; ++c)
+        EXPECT_EQ(all.channelformat(c), OIIO::TypeFloat);
 }
 
 TEST(DefocusCli, NeedsALens)

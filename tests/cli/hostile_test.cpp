@@ -308,8 +308,9 @@ TEST(HostileThreads, OneAndTwoThreadsWriteTheSameBytes)
 {
     const std::string dir = scratchDir();
     for (const char* threads : {"1", "2"}) {
-        // SOURCE_DATE_EPOCH: the header's DateTime, otherwise the clock's, is then the same too.
-        const auto r = runFocustool({"--threads", threads, "--samplescene:width=96:height=64", kLens,
+        // SOURCE_DATE_EPOCH: the header's DateTime, otherwise the clock's, is then the same too; no ImageHistory
+        // naming each run's own output.
+        const auto r = runFocustool({"--nosoftwareattrib", "--threads", threads, "--samplescene:width=96:height=64", kLens,
                                      "--defocus:psf=lommel", "-o:type=float", dir + "/out" + threads + ".exr"},
                                     {"SOURCE_DATE_EPOCH=1700000000"});
         ASSERT_EQ(r.exitCode, 0) << r.err;

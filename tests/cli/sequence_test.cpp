@@ -20,6 +20,8 @@ using focus::test::scratchDir;
 
 namespace {
 
+/// The header's DateTime fixed (else the clock's); with --nosoftwareattrib, no ImageHistory naming each line's
+/// own output either: what is left to differ is the pixels.
 const std::vector<std::string> kReproducible = {"SOURCE_DATE_EPOCH=0"};
 
 std::string frameName(const std::string& dir, const std::string& stem, int frame)
@@ -46,7 +48,8 @@ TEST(Sequence, AFrameIsTheSameBytesWholeInChunksOrAloneOnOneOrTwoThreads)
     const std::string dir = scratchDir();
     writeInputs(dir, 4);
     auto defocus = [&](const std::string& out, const std::vector<std::string>& extra) {
-        std::vector<std::string> args{dir + "/in.#.exr", kLens, "--defocus:psf=blades", "-o", dir + "/" + out + ".#.exr"};
+        std::vector<std::string> args{"--nosoftwareattrib", dir + "/in.#.exr", kLens, "--defocus:psf=blades", "-o",
+                                      dir + "/" + out + ".#.exr"};
         args.insert(args.end(), extra.begin(), extra.end());
         const auto r = runFocustool(args, kReproducible);
         EXPECT_EQ(r.exitCode, 0) << out << ": " << r.err;
@@ -94,11 +97,12 @@ TEST(Sequence, APulledFrameIsTheLineWithTheValueAtThatFrame)
     writeInputs(dir, 2);
     std::ofstream(dir + "/focus.txt") << "1001 1\n1021 3\n";  // 2 m at frame 1011
     const std::string lens = "--lens:focal=35:fstop=1.4:focus=";
-    auto r = runFocustool({dir + "/in.0001.exr", lens + "@" + dir + "/focus.txt", "--defocus", "-o",
+    auto r = runFocustool({"--nosoftwareattrib", dir + "/in.0001.exr", lens + "@" + dir + "/focus.txt", "--defocus", "-o",
                            dir + "/pulled.#.exr", "--frames", "1011"},
                           kReproducible);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    r = runFocustool({dir + "/in.0001.exr", lens + "2", "--defocus", "-o", dir + "/literal.exr"}, kReproducible);
+    r = runFocustool({"--nosoftwareattrib", dir + "/in.0001.exr", lens + "2", "--defocus", "-o", dir + "/literal.exr"},
+                     kReproducible);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const std::string pulled = focus::test::fileContents(dir + "/pulled.1011.exr");
     EXPECT_FALSE(pulled.empty());

@@ -24,8 +24,9 @@ TIMEOUT_S = 180
 
 
 def shot_arguments(folder, frames=FRAMES):
+    # --nosoftwareattrib: no ImageHistory naming each run's own output folder, so the bytes can match.
     return [str(folder / "in.#.exr"), LENS, "--defocus", "-o", str(folder / "out.#.exr"),
-            "--frames", f"1-{frames}"]
+            "--frames", f"1-{frames}", "--nosoftwareattrib"]
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""The Python module against the command line: the same bytes for the same command, NumPy in and out, deep
+"""The Python module against the command line: the same file for the same command, NumPy in and out, deep
 images through ImageBuf, and errors as exceptions carrying focustool's one-line message."""
 import json
 import threading
@@ -24,11 +24,29 @@ def pixels(buf):
     return buf.get_pixels(oiio.FLOAT)
 
 
+# The command line records its own line in ImageHistory, and the module's calls have none.
+MAKER_ATTRIBUTES = {"Software", "ImageHistory"}
+
+
+def assert_same_file(a, b):
+    """The same pixels in the same stored types, and the same header but for who made it and when."""
+    ours, theirs = oiio.ImageBuf(str(a)), oiio.ImageBuf(str(b))
+    assert ours.nativespec().channelformats == theirs.nativespec().channelformats
+    assert ours.nativespec().format == theirs.nativespec().format
+    assert np.array_equal(pixels(ours), pixels(theirs))
+
+    def header(buf):
+        return {p.name: p.value for p in buf.spec().extra_attribs if p.name not in MAKER_ATTRIBUTES}
+
+    assert header(ours) == header(theirs)
+
+
 def test_defocus_writes_the_same_bytes_as_the_command_line(tmp_path, run_focustool):
     run_focustool(SCENE, "--lens" + modifiers(SCENE_LENS), "--defocus:psf=blades:blades=6", "-o", tmp_path / "cli.exr")
     image = focus.read(str(SCENE))
     focus.write(focus.defocus(image, focus.Lens(**SCENE_LENS), psf="blades", blades=6), str(tmp_path / "py.exr"))
-    assert (tmp_path / "py.exr").read_bytes() == (tmp_path / "cli.exr").read_bytes()
+    assert_same_file(tmp_path / "py.exr", tmp_path / "cli.exr")
+    assert oiio.ImageBuf(str(tmp_path / "cli.exr")).spec().get_string_attribute("Software").startswith("focustool ")
 
 
 def test_lensinfo_is_the_command_lines_json(run_focustool):
@@ -75,23 +93,25 @@ def test_deep_image_through_imagebuf(tmp_path, deep_exr, run_focustool):
     lens = focus.Lens(**DEEP_LENS)
     flat = focus.defocus(image, lens)
     assert not flat.deep and flat.spec().width == 48 and flat.spec().height == 32
-    focus.write(flat, str(tmp_path / "py.exr"))
-    run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--defocus", "-o", tmp_path / "cli.exr")
-    assert (tmp_path / "py.exr").read_bytes() == (tmp_path / "cli.exr").read_bytes()
+    # The command line keeps the input file's channel types, which an ImageBuf in memory no longer knows: float.
+    focus.write(flat, str(tmp_path / "py.exr"), type="float")
+    run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--defocus", "-o:type=float", tmp_path / "cli.exr")
+    assert_same_file(tmp_path / "py.exr", tmp_path / "cli.exr")
 
 
 def test_refocus_and_freqmap_as_the_command_line(tmp_path, deep_exr, run_focustool):
     lens = focus.Lens(**DEEP_LENS)
     image = focus.read(str(deep_exr))
-    focus.write(focus.refocus(image, lens, spp=4), str(tmp_path / "refocus_py.exr"))
-    run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--refocus:spp=4", "-o", tmp_path / "refocus_cli.exr")
-    assert (tmp_path / "refocus_py.exr").read_bytes() == (tmp_path / "refocus_cli.exr").read_bytes()
+    focus.write(focus.refocus(image, lens, spp=4), str(tmp_path / "refocus_py.exr"), type="float")
+    run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--refocus:spp=4", "-o:type=float",
+                  tmp_path / "refocus_cli.exr")
+    assert_same_file(tmp_path / "refocus_py.exr", tmp_path / "refocus_cli.exr")
     maps = focus.freqmap(image, lens, grid=8)
     assert list(maps.spec().channelnames) == ["bandwidth", "density", "lensvariance", "lenssamples"]
     focus.write(maps, str(tmp_path / "maps_py.exr"), type="float")
     run_focustool(deep_exr, "--lens" + modifiers(DEEP_LENS), "--freqmap:grid=8", "-o:type=float",
                   tmp_path / "maps_cli.exr")
-    assert (tmp_path / "maps_py.exr").read_bytes() == (tmp_path / "maps_cli.exr").read_bytes()
+    assert_same_file(tmp_path / "maps_py.exr", tmp_path / "maps_cli.exr")
 
 
 def test_header_lens_when_none_is_given(tmp_path, deep_exr, run_focustool):
@@ -100,9 +120,9 @@ def test_header_lens_when_none_is_given(tmp_path, deep_exr, run_focustool):
     described.specmod().attribute("focus", 0.8)  # OpenEXR's focus, metres
     focus.write(described, str(tmp_path / "described.exr"), type="float")
     image = focus.read(str(tmp_path / "described.exr"))
-    focus.write(focus.defocus(image), str(tmp_path / "py.exr"))
-    run_focustool(tmp_path / "described.exr", "--defocus", "-o", tmp_path / "cli.exr")
-    assert (tmp_path / "py.exr").read_bytes() == (tmp_path / "cli.exr").read_bytes()
+    focus.write(focus.defocus(image), str(tmp_path / "py.exr"), type="float")
+    run_focustool(tmp_path / "described.exr", "--defocus", "-o:type=float", tmp_path / "cli.exr")
+    assert_same_file(tmp_path / "py.exr", tmp_path / "cli.exr")
     with pytest.raises(RuntimeError, match="needs a lens"):
         focus.defocus(focus.read(str(deep_exr)))
 

@@ -16,6 +16,7 @@
 
 #include "focus/camera.h"
 #include "focus/color.h"
+#include "focus/image_io.h"
 #include "focus/lens.h"
 #include "focus/volume_camera.h"
 
@@ -62,7 +63,8 @@ private:
 /// One image on the stack and where it came from.
 struct StackImage {
     std::shared_ptr<OIIO::ImageBuf> buf;
-    std::string name;  ///< the file it was read from, or the command that made it
+    std::string name;         ///< the file it was read from, or the command that made it
+    ChannelTypes fileTypes;   ///< the types its file stored its channels in, which -o keeps (none: made here)
 };
 
 /// State shared by the commands of one command line.
@@ -82,6 +84,8 @@ public:
     std::string colorConfigPath;               ///< --colorconfig; empty = $OCIO or the shipped config
     std::string inputColorSpace;               ///< --iscolorspace: for the next input, then cleared
     std::string outputColorSpace;              ///< --tocolorspace: for the next output, then cleared
+    std::string commandLine;                   ///< "focustool …" as this line (frame) runs: -o's ImageHistory
+    bool softwareAttributes = true;            ///< -o writes Software and ImageHistory (--nosoftwareattrib: not)
     int verbosity = 1;                         ///< 0 = -q, 1 = normal, 2 = -v
     int nthreads = 0;
     bool stats = false;                        ///< --stats: commands print what their work measured as JSON on `out`

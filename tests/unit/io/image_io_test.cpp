@@ -124,4 +124,30 @@ TEST(ImageIo, FuzzerRegressionFilesAreReadOrRefused)
     }
 }
 
+/// A 19 x 13 image whose header claims tiles of 8 x 15007752 pixels (a fuzzer's find): OpenEXR and OIIO allocate
+/// whole tiles, gigabytes here. The header check refuses it before decoding.
+TEST(ImageIo, RefusesTilesNoWriterMakes)
+{
+    OIIO::ImageBuf buf;
+    std::string error;
+    EXPECT_FALSE(focus::readImage(std::string(FOCUS_SOURCE_DIR) + "/tests/data/fuzz_huge_tile_claim.exr", buf, &error));
+    EXPECT_NE(error.find("claims tiles of 8 x 15007752 pixels on an image of 19 x 13"), std::string::npos) << error;
+}
+
+/// Tiles larger than their image are legal, and cost what whole tiles cost: the memory check weighs them.
+TEST(ImageIo, WeighsTilesAgainstTheMemoryLimit)
+{
+    const std::string path = scratchDir() + "/tiled.exr";
+    OIIO::ImageBuf image = makeImage(16, 16, {"R", "G", "B", "A"});
+    image.set_write_tiles(256, 256);
+    ASSERT_TRUE(image.write(path));
+    OIIO::ImageBuf buf;
+    std::string error;
+    EXPECT_FALSE(focus::readImage(path, buf, &error, 0, uint64_t(1) << 20));
+    EXPECT_NE(error.find("in tiles of 256 x 256"), std::string::npos) << error;
+    EXPECT_NE(error.find("memory limit"), std::string::npos) << error;
+    EXPECT_TRUE(focus::readImage(path, buf, &error, 0, uint64_t(64) << 20)) << error;
+    EXPECT_EQ(buf.spec().width, 16);
+}
+
 }  // namespace
