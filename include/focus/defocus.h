@@ -40,6 +40,10 @@ enum class DefocusMethod {
 std::optional<DefocusMethod> parseDefocusMethod(const std::string& name);
 const char* defocusMethodName(DefocusMethod method);  ///< the name parseDefocusMethod takes
 
+/// The transform method=fft runs on, for --version: "FFTW 3.3.10 (GPL-2+: …)" where the build found FFTW, else
+/// "built-in" (the project's own, under its licence).
+const char* fftEngineDescription();
+
 struct DefocusStats {
     int bankLevels = 0;                   ///< levels of the bank (the largest, with per-channel wavelengths)
     double bankSeconds = 0.0;             ///< building every bank (eqs. 23–24)

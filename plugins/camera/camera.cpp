@@ -165,7 +165,7 @@ focus::CommandRegistrar cameraCommand{focus::Command{
     "--camera", "", 0,
     "Set the camera (pose, film, lens) from an image's header (from=, else the top image) or explicitly",
     {{"from", "an image whose OpenEXR camera attributes give it (worldToCamera, worldToNDC, display window)"},
-     {"focal", "focal length, mm (default: the header's, else 50)"},
+     {"focal", "focal length, mm (default: the header's; without one it must be given)"},
      {"sensor", "film-back width, mm (default: the header's, else 36)"},
      {"res", "WIDTHxHEIGHT in pixels (default: the header's display window, else 512x512)"},
      {"eye", "x,y,z: the camera's position (default: the header's, else 0,0,0)"},

@@ -134,6 +134,13 @@ bool writeOutput(Session& s, const Modifiers& m, const Args& args)
     return true;
 }
 
+/// "640 x 480 at (-32, -32)": a window's size and where its first pixel lies.
+std::string windowText(const OIIO::ROI& window)
+{
+    return OIIO::Strutil::fmt::format("{} x {} at ({}, {})", window.width(), window.height(), window.xbegin,
+                                      window.ybegin);
+}
+
 bool printInfo(Session& s, const Modifiers&, const Args&)
 {
     focus::StackImage* top = s.top("--info");
@@ -144,8 +151,10 @@ bool printInfo(Session& s, const Modifiers&, const Args&)
           << (spec.nchannels == 1 ? "" : "s") << ", " << (top->buf->deep() ? "deep " : "")
           << top->buf->file_format_name() << "\n";
     s.out << "    channels: " << OIIO::Strutil::join(spec.channelnames, ", ") << "\n";
-    if (spec.x || spec.y || spec.full_width != spec.width || spec.full_height != spec.height)
-        s.out << "    data window: " << spec.roi() << "  display window: " << spec.roi_full() << "\n";
+    if (spec.x || spec.y || spec.full_x || spec.full_y || spec.full_width != spec.width
+        || spec.full_height != spec.height)
+        s.out << "    data window: " << windowText(spec.roi()) << "; display window: " << windowText(spec.roi_full())
+              << "\n";
     for (const auto& attr : spec.extra_attribs)
         if (s.verbosity >= 2 || attr.name() == "focus" || attr.name() == "aperture"
             || OIIO::Strutil::starts_with(attr.name(), "worldTo"))

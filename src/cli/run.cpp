@@ -6,6 +6,7 @@
 // frame) failed, 2 the command line does not parse.
 #include "focus/cli/run.h"
 #include "focus/cli/command.h"
+#include "focus/defocus.h"
 #include "frame_sequence.h"
 
 #include <OpenImageIO/argparse.h>
@@ -531,7 +532,7 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
     if (args.empty() || line.help || line.version) {
         errno = 0;
         if (line.version)
-            out << PROJECT_VERSION_STRING << "\n";
+            out << PROJECT_VERSION_STRING << "\nfft: " << fftEngineDescription() << "\n";
         else
             printHelp(ap, out);
         if (flushed(out, &error))

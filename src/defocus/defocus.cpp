@@ -14,6 +14,7 @@
 #include "defocus/sample_levels.h"
 #include "defocus/scatter.h"
 #include "focus/camera.h"
+#include "math/fft_float.h"
 #include "samples/layers.h"
 
 namespace focus {
@@ -53,6 +54,15 @@ const char* defocusMethodName(DefocusMethod method)
     case DefocusMethod::Fft: return "fft";
     }
     return "";
+}
+
+const char* fftEngineDescription()
+{
+    static const std::string description = detail::haveFftw()
+                                               ? std::string(detail::fftEngineName(detail::FftEngine::Fftw))
+                                                     + " (GPL-2+: a binary holding it is distributed under the GPL)"
+                                               : "built-in";
+    return description.c_str();
 }
 
 std::optional<DefocusMethod> parseDefocusMethod(const std::string& name)

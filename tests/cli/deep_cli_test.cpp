@@ -146,6 +146,16 @@ TEST(DeepCli, DepthFromAFileOfItsOwn)
                       dir + "/b.exr"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(maxDifference(readBack(dir + "/a.exr"), readBack(dir + "/b.exr")), 0.0);
+    // The channel named after the file, as oiiotool names a file's channels, or as a modifier: the same.
+    r = runFocustool({"-i", dir + "/beauty.exr", "--depth", dir + "/depth.exr:ch=depth", lens, "--defocus",
+                      "-o:type=float", dir + "/c.exr", "-i", dir + "/beauty.exr", "--depth:ch=depth",
+                      dir + "/depth.exr", lens, "--defocus", "-o:type=float", dir + "/d.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(maxDifference(readBack(dir + "/a.exr"), readBack(dir + "/c.exr")), 0.0);
+    EXPECT_EQ(maxDifference(readBack(dir + "/a.exr"), readBack(dir + "/d.exr")), 0.0);
+    r = runFocustool({"-i", dir + "/beauty.exr", "--depth", dir + "/depth.exr:ch=R"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("R"), std::string::npos) << r.err;
     r = runFocustool(
         {"--scene", sample("potmesil.json"), "--render:width=20:height=40", "--depth", dir + "/depth.exr"});
     EXPECT_EQ(r.exitCode, 1);

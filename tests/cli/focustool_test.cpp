@@ -180,6 +180,40 @@ std::string pluginFolder(mode_t folderMode, mode_t fileMode)
     return dir;
 }
 
+TEST(Focustool, InfoGivesAnOverscanWindowsSizeAndOrigin)
+{
+    const std::string dir = scratchDir();
+    OIIO::ImageSpec spec(20, 12, 4, OIIO::TypeHalf);
+    spec.x = spec.y = -2;
+    spec.full_width = 16, spec.full_height = 8;
+    ASSERT_TRUE(OIIO::ImageBuf(spec).write(dir + "/overscan.exr"));
+    const auto r = runFocustool({dir + "/overscan.exr", "--info"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("data window: 20 x 12 at (-2, -2); display window: 16 x 8 at (0, 0)"), std::string::npos)
+        << r.out;
+}
+
+TEST(Focustool, CameraHelpSaysWhatItDoesWithoutAFocalLength)
+{
+    auto r = runFocustool({"--help"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out.find("else 50"), std::string::npos);
+    EXPECT_NE(r.out.find("focal length, mm (default: the header's; without one it must be given)"), std::string::npos);
+    r = runFocustool({"--camera:fstop=2:focus=3", "--lensinfo"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("no focal length (focalLength): give :focal="), std::string::npos) << r.err;
+}
+
+TEST(Focustool, VerboseAfterTheInputStillDescribesIt)
+{
+    const std::string dir = scratchDir();
+    ASSERT_EQ(runFocustool({"--samplescene:width=8:height=4", "-o", dir + "/in.exr"}).exitCode, 0);
+    const auto r = runFocustool({dir + "/in.exr", "-v", "-o", dir + "/out.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("read " + dir + "/in.exr"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("wrote " + dir + "/out.exr"), std::string::npos) << r.err;
+}
+
 TEST(Focustool, RunTimePluginFromPluginPath)
 {
     auto r = runFocustool({"--samplescene:width=4:height=4", "--hello:name=plugin"},

@@ -35,7 +35,7 @@ TEST(RunCommandLine, PrintsOnTheCallersStreams)
         EXPECT_NE(help.out.find(command), std::string::npos) << command;
     const Result version = call({"--version"});
     EXPECT_EQ(version.status, 0);
-    EXPECT_FALSE(version.out.empty());
+    EXPECT_NE(version.out.find("fft: "), std::string::npos) << version.out;
 }
 
 TEST(RunCommandLine, ReturnsTheToolsExitStatus)
