@@ -15,9 +15,6 @@ namespace focus {
 
 namespace {
 
-/// The largest frame number: nine digits, as %09d writes them.
-constexpr long long kLargestFrame = 999999999;
-
 /// A whole number of at most nine digits; false for anything else.
 bool parseFrameNumber(const std::string& text, long long& number)
 {
