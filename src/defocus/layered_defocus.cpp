@@ -38,15 +38,17 @@ OIIO::ImageSpec fragmentSpec(const OIIO::ImageSpec& samples, const DefocusOption
     return spec;
 }
 
-/// The output: src's display window (divided by s), float; for flat src its channels, for deep src the
-/// fragments' colour and alpha ones (less an A that src lacked), then coc and focus. outputChannel maps each
-/// fragment channel to its output channel.
+/// The output: over the union of src's data and display windows (divided by s) — the whole display window,
+/// which a blur reaches past a cropped data window into, and the overscan around it, kept as eq. 22 keeps it —
+/// float; for flat src its channels, for deep src the fragments' colour and alpha ones (less an A that src
+/// lacked), then coc and focus. outputChannel maps each fragment channel to its output channel.
 bool layeredOutputSpec(const OIIO::ImageBuf& src, const OIIO::ImageSpec& fragments, const FragmentChannels& ch,
                        int supersample, OIIO::ImageSpec& out, std::vector<int>& outputChannel, std::string* error)
 {
     if (!outputSpec(src.spec(), supersample, out, error))
         return false;
-    out.x = out.full_x, out.y = out.full_y, out.width = out.full_width, out.height = out.full_height;
+    const OIIO::ROI covered = OIIO::roi_union(out.roi(), out.roi_full());
+    out.x = covered.xbegin, out.y = covered.ybegin, out.width = covered.width(), out.height = covered.height();
     std::vector<std::string> names;
     if (!src.deep())
         names = src.spec().channelnames;

@@ -382,6 +382,39 @@ TEST(Defocus, FrontObjectOverBackPlaneStaysInRange)
     EXPECT_LT(dst.getchannel(32 + 11, 32, 0, 0), 0.95f);
 }
 
+TEST(Defocus, EveryMethodKeepsTheOverscan)
+{
+    // A 40 x 32 display window inside a 48 x 40 data window (4 px of overscan a side), two depths.
+    const int displayWidth = 40;
+    const focus::Lens lens = testLens();
+    const double zNear = depthForCocRadius(lens, -3.0, displayWidth), zFar = depthForCocRadius(lens, 2.0, displayWidth);
+    OIIO::ImageBuf scene =
+        makeScene(48, 40, randomColours(3), [&](int x, int) { return float(x < 24 ? zNear : zFar); });
+    scene.set_origin(-4, -4);
+    scene.set_full(0, displayWidth, 0, 32, 0, 1);
+    std::vector<OIIO::ImageBuf> outputs;
+    for (focus::DefocusMethod method :
+         {focus::DefocusMethod::Fft, focus::DefocusMethod::Layered, focus::DefocusMethod::Potmesil}) {
+        SCOPED_TRACE(focus::defocusMethodName(method));
+        focus::DefocusOptions options;
+        options.method = method;
+        outputs.push_back(defocused(scene, options));
+        const OIIO::ImageBuf& out = outputs.back();
+        EXPECT_EQ(out.roi().xbegin, -4);
+        EXPECT_EQ(out.roi().xend, 44);
+        EXPECT_EQ(out.roi().ybegin, -4);
+        EXPECT_EQ(out.roi().yend, 36);
+        EXPECT_EQ(out.roi_full().xbegin, 0);
+        EXPECT_EQ(out.roi_full().xend, displayWidth);
+        EXPECT_EQ(out.roi_full().yend, 32);
+        // The overscan is refocused as the rest: the near half's blur reaches its corner.
+        EXPECT_GT(out.getchannel(-4, -4, 0, 3), 0.1f);
+        EXPECT_NE(out.getchannel(-4, -4, 0, 0), scene.getchannel(-4, -4, 0, 0));
+    }
+    const OIIO::ROI rgba(-4, 44, -4, 36, 0, 1, 0, 4);
+    EXPECT_LT(OIIO::ImageBufAlgo::compare(outputs[0], outputs[1], 0.0f, 0.0f, rgba).maxerror, 1e-3);
+}
+
 TEST(Defocus, MissingDepthChannelIsAnErrorNamingTheChannels)
 {
     OIIO::ImageBuf src = makeImage(8, 8, {"R", "G", "B", "A"});
