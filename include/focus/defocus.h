@@ -10,6 +10,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include "focus/data_channels.h"
 #include "focus/depth.h"
 #include "focus/lens.h"
 #include "focus/non_finite.h"
@@ -94,6 +95,8 @@ struct DefocusOptions {
     std::string layer;
     /// How the input stores depth (flat and deep); the processors see planar depth in the lens's units.
     DepthInterpretation depth;
+    /// The channels carried through rather than spread (data_channels.h): the table's, or a list of one's own.
+    DataChannels data;
     /// Layered and Fft: the slabs' width in CoC radius near focus (px), and relative to the radius far from it.
     double slabWidth_px = 1.0;
     double slabRelativeWidth = 0.125;
@@ -130,12 +133,6 @@ struct DefocusOptions {
 /// Index of the depth channel of `spec`: `requested` when given, else "Z", else "depth.Z", else the first
 /// channel named "*.Z". −1 when none, with a one-line reason in *error.
 int findDepthChannel(const OIIO::ImageSpec& spec, const std::string& requested, std::string* error);
-
-/// True for channels that hold data rather than light, which every refocus carries through unchanged (each output
-/// pixel takes the value of its nearest input sample, never an average): depth, ids, cryptomatte, normals,
-/// positions, UVs, motion vectors and the like, by the pass names of Blender, Arnold, RenderMan and Nuke. The
-/// table is in src/samples/data_channels.cpp; docs/commands.md lists it.
-bool isDataChannel(const std::string& channelName);
 
 /// Signed radius, in output pixels, of the circle of confusion of a sample at planar depth `sceneDepth` (in
 /// lens.sceneUnits) of an input `inputWidth_px` wide (its full, display width) that holds `supersample` samples

@@ -8,6 +8,7 @@
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imagebuf.h>
 
+#include "focus/data_channels.h"
 #include "focus/depth.h"
 #include "focus/lens.h"
 
@@ -18,6 +19,7 @@ struct SampleOptions {
     /// Deep input: its Z and ZBack channels are always the depth.
     std::string depthChannel;
     DepthInterpretation depth;
+    DataChannels data;  ///< the channels left out of the samples (beside depth)
 };
 
 struct SampleStats {

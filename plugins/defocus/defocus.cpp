@@ -34,6 +34,8 @@ const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
     {"z", "depth channel of a flat image (default Z, else depth.Z, else the first *.Z; in a multi-layer image "
           "each layer's own)"},
     {"layer", "multi-layer image: refocus this layer alone (its Depth.Z or Z); default every layer by its own depth"},
+    {"data", "channels carried through unblurred, from the nearest sample: a comma-separated list, or none (only "
+             "depth); default: ids, normals, positions, motion and other passes by name (docs/commands.md)"},
     {"depthmode", "how depth is stored: z (planar, default), radial (from the eye), inverse (1/z), normalized"},
     {"near", "depthmode=normalized: the depth of 0"},
     {"far", "depthmode=normalized: the depth of 1"},
@@ -173,6 +175,10 @@ bool readOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std:
     focus::PsfParams& psf = options.psf;
     options.depthChannel = m.get("z");
     options.layer = m.get("layer");
+    if (m.has("data")) {
+        const std::string list = m.get("data");
+        options.data.listed = list == "none" ? std::vector<std::string>{} : OIIO::Strutil::splits(list, ",");
+    }
     return readChoice(m, "nonfinite", focus::parseNonFinitePolicy, {"drop", "clamp"}, options.nonFinite, why)
            && readKind(m, psf, why)
            && readNumber(m, "wavelength", psf.wavelength_nm, positive, "be a positive number of nm", why)

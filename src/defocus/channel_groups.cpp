@@ -17,20 +17,21 @@ int primaryIndex(const std::string& name)
     return last == "R" ? 0 : last == "G" ? 1 : last == "B" ? 2 : -1;
 }
 
-bool isCarried(const OIIO::ImageSpec& spec, int channel, int depthChannel)
+bool isCarried(const OIIO::ImageSpec& spec, int channel, int depthChannel, const DataChannels& data)
 {
-    return channel == depthChannel || isDataChannel(spec.channel_name(channel));
+    return channel == depthChannel || data.contains(spec.channel_name(channel));
 }
 
 }  // namespace
 
 std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& spec, int depthChannel,
+                                                       const DataChannels& data,
                                                        const std::vector<double>& channelWavelengths_nm,
                                                        double defaultWavelength_nm)
 {
     std::vector<WavelengthGroup> groups;
     for (int c = 0; c < spec.nchannels; ++c) {
-        if (isCarried(spec, c, depthChannel))
+        if (isCarried(spec, c, depthChannel, data))
             continue;
         const int primary = channelWavelengths_nm.empty() ? -1 : primaryIndex(spec.channel_name(c));
         const double wavelength_nm = primary >= 0 ? channelWavelengths_nm[size_t(primary)] : defaultWavelength_nm;
@@ -62,11 +63,11 @@ std::vector<int> alphaChannels(const OIIO::ImageSpec& spec, int count, int mainA
     return alphaOf;
 }
 
-std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel)
+std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel, const DataChannels& data)
 {
     std::vector<int> carried;
     for (int c = 0; c < spec.nchannels; ++c)
-        if (isCarried(spec, c, depthChannel))
+        if (isCarried(spec, c, depthChannel, data))
             carried.push_back(c);
     return carried;
 }

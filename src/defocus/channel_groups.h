@@ -5,6 +5,8 @@
 
 #include <vector>
 
+#include "focus/data_channels.h"
+
 namespace focus::detail {
 
 struct WavelengthGroup {
@@ -12,11 +14,12 @@ struct WavelengthGroup {
     std::vector<int> channels;
 };
 
-/// The channels of `spec` to spread (all but the depth channel and isDataChannel ones), grouped by wavelength:
+/// The channels of `spec` to spread (all but the depth channel and the `data` ones), grouped by wavelength:
 /// with three channelWavelengths_nm, R, G and B (also as layer.R, …) take them in that order and every other
 /// channel takes defaultWavelength_nm; with none, one group of defaultWavelength_nm. Groups appear in the
 /// order of their first channel; none when nothing is to be spread.
 std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& spec, int depthChannel,
+                                                       const DataChannels& data,
                                                        const std::vector<double>& channelWavelengths_nm,
                                                        double defaultWavelength_nm);
 
@@ -25,7 +28,7 @@ std::vector<WavelengthGroup> groupChannelsByWavelength(const OIIO::ImageSpec& sp
 /// for R), else `mainAlpha` — OpenEXR's rule for deep channels, as OIIO's DeepData applies it.
 std::vector<int> alphaChannels(const OIIO::ImageSpec& spec, int count, int mainAlpha);
 
-/// Indices of the channels carried through unchanged: the depth channel and the isDataChannel ones.
-std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel);
+/// Indices of the channels carried through unchanged: the depth channel and the `data` ones.
+std::vector<int> dataChannels(const OIIO::ImageSpec& spec, int depthChannel, const DataChannels& data);
 
 }  // namespace focus::detail

@@ -153,7 +153,7 @@ bool defocusPotmesil(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens&
         return false;
     job.out = detail::outputPixels(dst, job.region, field.values, staging);
     detail::scatter(job);
-    detail::passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel),
+    detail::passThroughDataChannels(field, job.region, detail::dataChannels(inSpec, coc.depthChannel, options.data),
                                     coc.depthChannel, job.out, nthreads);
     if (!staging.empty() && !dst.set_pixels(job.region, OIIO::TypeFloat, staging.data()))
         return false;
@@ -194,11 +194,12 @@ bool defocusLayer(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& le
 }
 
 /// The layer record of a flat `spec` refocused by its channel `depth`: what it spread is all but depth and data.
-DefocusStats::Layer layerRecord(const std::string& name, const OIIO::ImageSpec& spec, int depth)
+DefocusStats::Layer layerRecord(const std::string& name, const OIIO::ImageSpec& spec, int depth,
+                                const DataChannels& data)
 {
     DefocusStats::Layer layer{name, depth >= 0 ? spec.channel_name(depth) : "", {}};
     for (int c = 0; c < spec.nchannels; ++c)
-        if (c != depth && !isDataChannel(spec.channel_name(c)))
+        if (c != depth && !data.contains(spec.channel_name(c)))
             layer.spread.push_back(spec.channel_name(c));
     return layer;
 }
@@ -231,7 +232,7 @@ bool chooseLayers(const OIIO::ImageSpec& spec, const DefocusOptions& options, st
     }
     std::vector<std::string> light;
     for (int c : orphans)
-        if (!isDataChannel(spec.channel_name(c)))
+        if (!options.data.contains(spec.channel_name(c)))
             light.push_back(spec.channel_name(c));
     if (!light.empty()) {
         *error = "channels " + OIIO::Strutil::join(light, ", ") + " belong to no layer with a depth of its own ("
@@ -284,7 +285,8 @@ bool defocusLayers(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
         }
         total.samples += stats.samples, total.skippedSamples += stats.skippedSamples;
         total.maxCocDiameter_px = std::max(total.maxCocDiameter_px, stats.maxCocDiameter_px);
-        total.layers.push_back(layerRecord(layer.name, part.spec(), part.spec().channelindex(one.depthChannel)));
+        total.layers.push_back(
+            layerRecord(layer.name, part.spec(), part.spec().channelindex(one.depthChannel), options.data));
         OIIO::ImageBuf joined;
         if (!all.initialized())
             all = std::move(refocused);
@@ -323,7 +325,8 @@ bool defocusImage(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& le
     if (!defocusLayer(dst, src, lens, options, roi, nthreads))
         return false;
     if (options.stats && !src.deep())
-        options.stats->layers = {layerRecord("", inSpec, findDepthChannel(inSpec, options.depthChannel, nullptr))};
+        options.stats->layers = {
+            layerRecord("", inSpec, findDepthChannel(inSpec, options.depthChannel, nullptr), options.data)};
     return true;
 }
 
@@ -336,12 +339,19 @@ bool defocus(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& lens, c
         dst.errorfmt("no input image");
         return false;
     }
+    if (options.data.listed)
+        for (const std::string& name : *options.data.listed)
+            if (src.spec().channelindex(name) < 0) {
+                dst.errorfmt("data channel \"{}\" is not a channel of the image (it has {})", name,
+                             OIIO::Strutil::join(src.spec().channelnames, ", "));
+                return false;
+            }
     DefocusOptions own = options;
     own.psf.aspect = options.psf.aspect / pixelAspectRatio(src.spec());
     // NaN or Inf colour would turn every pixel its PSF reaches into NaN: handled once, before any layer.
     OIIO::ImageBuf finite;
     const int depth = src.deep() ? -1 : findDepthChannel(src.spec(), options.depthChannel, nullptr);
-    const long long nonFinite = fixNonFinite(finite, src, depth, options.nonFinite, nthreads);
+    const long long nonFinite = fixNonFinite(finite, src, depth, options.nonFinite, nthreads, options.data);
     const Lens filmWidth = lensForImage(lens, src.spec().full_width, src.spec().full_height);
     if (!defocusImage(dst, nonFinite > 0 ? finite : src, filmWidth, own, roi, nthreads))
         return false;

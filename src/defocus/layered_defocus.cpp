@@ -94,7 +94,8 @@ bool passThroughFlatData(const OIIO::ImageBuf& src, const DefocusOptions& option
     const int depthChannel = findDepthChannel(src.spec(), options.depthChannel, error);
     if (depthChannel < 0 || !readSamples(src, options.supersample, field, error))
         return false;
-    passThroughDataChannels(field, region, dataChannels(src.spec(), depthChannel), depthChannel, out, nthreads);
+    passThroughDataChannels(field, region, dataChannels(src.spec(), depthChannel, options.data), depthChannel, out,
+                            nthreads);
     return true;
 }
 
@@ -106,7 +107,8 @@ public:
         : src_(src), lens_(lens), options_(options), nthreads_(nthreads),
           coc_(lens, src.spec().full_width, options.supersample),
           slabs_(options.slabWidth_px, options.slabRelativeWidth),
-          bands_(src, lens, {options.depthChannel, options.depth}, src.deep() || !options.inFill ? nullptr : &coc_,
+          bands_(src, lens, {options.depthChannel, options.depth, options.data},
+                 src.deep() || !options.inFill ? nullptr : &coc_,
                  &slabs_)
     {
     }
@@ -178,7 +180,8 @@ public:
         std::vector<uint8_t> opaque;
         if (options_.inFill) {
             const int s = options_.supersample;
-            opaque = opaqueSupport(src_, s, job.region, int(std::ceil(radii_.max_px * s)) + s, nthreads_);
+            opaque = opaqueSupport(src_, s, job.region, int(std::ceil(radii_.max_px * s)) + s, options_.data,
+                                   nthreads_);
             job.opaque = &opaque;
         }
         std::vector<float> staging;

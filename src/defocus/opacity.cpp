@@ -15,12 +15,12 @@ namespace {
 
 /// The alpha of pixel (x, y) of src's data window, a deep pixel's samples composited front to back. A flat image
 /// without alpha holds an opaque sample where a channel of light is not zero, none elsewhere (toDeepSamples).
-float flattenedAlpha(const OIIO::ImageBuf& src, int alphaChannel, int x, int y)
+float flattenedAlpha(const OIIO::ImageBuf& src, int alphaChannel, const DataChannels& dataChannels, int x, int y)
 {
     if (!src.deep() && alphaChannel < 0) {
         const OIIO::ImageSpec& spec = src.spec();
         for (int c = 0; c < spec.nchannels; ++c)
-            if (c != spec.z_channel && !isDataChannel(spec.channel_name(c)) && src.getchannel(x, y, 0, c) != 0.0f)
+            if (c != spec.z_channel && !dataChannels.contains(spec.channel_name(c)) && src.getchannel(x, y, 0, c) != 0.0f)
                 return 1.0f;
         return 0.0f;
     }
@@ -36,7 +36,8 @@ float flattenedAlpha(const OIIO::ImageBuf& src, int alphaChannel, int x, int y)
 
 /// (W + 1) × (H + 1) running counts of src's pixels that are not opaque: count[y][x] holds those of
 /// [0, x) × [0, y) of the data window, so any rectangle's is four look-ups.
-std::vector<uint32_t> transparentCounts(const OIIO::ImageBuf& src, int alphaChannel, int nthreads)
+std::vector<uint32_t> transparentCounts(const OIIO::ImageBuf& src, int alphaChannel, const DataChannels& dataChannels,
+                                        int nthreads)
 {
     const OIIO::ROI data = src.roi();
     const size_t W = size_t(data.width()) + 1, H = size_t(data.height()) + 1;
@@ -45,7 +46,7 @@ std::vector<uint32_t> transparentCounts(const OIIO::ImageBuf& src, int alphaChan
         uint32_t* counts = &count[size_t(y - data.ybegin + 1) * W];
         for (int x = data.xbegin; x < data.xend; ++x)
             counts[x - data.xbegin + 1] =
-                counts[x - data.xbegin] + (flattenedAlpha(src, alphaChannel, x, int(y)) < kOpaqueAlpha ? 1 : 0);
+                counts[x - data.xbegin] + (flattenedAlpha(src, alphaChannel, dataChannels, x, int(y)) < kOpaqueAlpha ? 1 : 0);
     }, parallelItems(nthreads));
     for (size_t y = 1; y < H; ++y)
         for (size_t x = 0; x < W; ++x)
@@ -65,13 +66,13 @@ int alphaChannelOf(const OIIO::ImageSpec& spec)
 }  // namespace
 
 std::vector<uint8_t> opaqueSupport(const OIIO::ImageBuf& src, int supersample, const OIIO::ROI& region, int reach_px,
-                                   int nthreads)
+                                   const DataChannels& dataChannels, int nthreads)
 {
     std::vector<uint8_t> opaque(region.npixels(), 0);
     const int alphaChannel = alphaChannelOf(src.spec());
     if (alphaChannel < 0 && src.deep())
         return opaque;
-    const std::vector<uint32_t> count = transparentCounts(src, alphaChannel, nthreads);
+    const std::vector<uint32_t> count = transparentCounts(src, alphaChannel, dataChannels, nthreads);
     // Within the display window, a pixel outside the data window holds nothing; beyond the display window the
     // in-fill continues the frame's edge, so there the edge pixels stand for the world outside.
     const OIIO::ROI data = src.roi(), display = src.roi_full();

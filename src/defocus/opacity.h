@@ -18,11 +18,11 @@ namespace focus::detail {
 /// Per output pixel of `region` (row-major, util/roi_index.h): 1 where every pixel of src's data window within
 /// `reach_px` input pixels of the `supersample`² input pixels it covers is opaque (its alpha — the first "A" or
 /// "layer.A", as the samples take it — or for a deep pixel the alpha of its samples composited, at least
-/// kOpaqueAlpha; a flat image without alpha is opaque where a channel of light is not zero, as toDeepSamples takes
+/// kOpaqueAlpha; a flat image without alpha is opaque where a channel of light — not one of `dataChannels` — is not zero, as toDeepSamples takes
 /// it, and a deep one without alpha is not); 0 where any is not, or none lies within
 /// reach. Within the display window a pixel outside the data window is empty; beyond the display window the frame's
 /// edge pixels stand for what lies there (as the in-fill continues them).
 std::vector<uint8_t> opaqueSupport(const OIIO::ImageBuf& src, int supersample, const OIIO::ROI& region, int reach_px,
-                                   int nthreads);
+                                   const DataChannels& dataChannels, int nthreads);
 
 }  // namespace focus::detail

@@ -60,7 +60,8 @@ bool buildBanks(const OIIO::ImageSpec& spec, int depthChannel, int outputWidth_p
                 const CocRadiusSet* served, int nthreads, Banks& banks, std::string* error)
 {
     const std::vector<WavelengthGroup> wavelengthGroups =
-        groupChannelsByWavelength(spec, depthChannel, options.channelWavelengths_nm, options.psf.wavelength_nm);
+        groupChannelsByWavelength(spec, depthChannel, options.data, options.channelWavelengths_nm,
+                                  options.psf.wavelength_nm);
     PsfBankOptions bankOptions = options.bank;
     bankOptions.subpixelPhases = options.supersample;
     bankOptions.nthreads = nthreads;

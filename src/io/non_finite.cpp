@@ -76,11 +76,11 @@ bool isLocalFloat(const OIIO::ImageBuf& image)
 }
 
 /// The channels defocus() spreads: all but depth and the data channels (ids, and a deep image's Z and ZBack).
-std::vector<int> spreadChannels(const OIIO::ImageSpec& spec, int depthChannel)
+std::vector<int> spreadChannels(const OIIO::ImageSpec& spec, int depthChannel, const DataChannels& data)
 {
     std::vector<int> channels;
     for (int c = 0; c < spec.nchannels; ++c)
-        if (c != depthChannel && !isDataChannel(spec.channelnames[size_t(c)]))
+        if (c != depthChannel && !data.contains(spec.channelnames[size_t(c)]))
             channels.push_back(c);
     return channels;
 }
@@ -152,11 +152,11 @@ std::vector<int> depthChannels(const OIIO::ImageSpec& spec, int depthChannel)
 }  // namespace
 
 long long fixNonFinite(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, int depthChannel, NonFinitePolicy policy,
-                       int nthreads)
+                       int nthreads, const DataChannels& data)
 {
     if (!src.deep() && depthChannel < 0)
         return 0;
-    const std::vector<int> channels = spreadChannels(src.spec(), src.deep() ? -1 : depthChannel);
+    const std::vector<int> channels = spreadChannels(src.spec(), src.deep() ? -1 : depthChannel, data);
     OIIO::ImageBuf floatCopy;
     const OIIO::ImageBuf& in = isLocalFloat(src) ? src : (floatCopy = src.copy(OIIO::TypeFloat));
     // Read in parallel chunks, each surveyed apart and merged: every input is read whole, and most have nothing to fix.

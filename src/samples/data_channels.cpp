@@ -51,6 +51,13 @@ bool isDataQuantity(const std::string& last)
 
 }  // namespace
 
+bool DataChannels::contains(const std::string& channelName) const
+{
+    if (listed)
+        return std::find(listed->begin(), listed->end(), channelName) != listed->end();
+    return isDataChannel(channelName);
+}
+
 bool isDataChannel(const std::string& channelName)
 {
     const std::vector<std::string> parts = OIIO::Strutil::splits(channelName, ".");

@@ -94,7 +94,7 @@ bool makeLayout(const OIIO::ImageBuf& src, const SampleOptions& options, Layout&
     }
     for (int c = 0; c < spec.nchannels; ++c) {
         const std::string& name = spec.channel_name(c);
-        if (c == layout.srcZ || c == layout.srcZBack || isDataChannel(name))
+        if (c == layout.srcZ || c == layout.srcZBack || options.data.contains(name))
             continue;
         if (layout.srcAlpha < 0 && (name == "A" || OIIO::Strutil::ends_with(name, ".A")))
             layout.srcAlpha = c;

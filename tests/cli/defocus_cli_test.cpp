@@ -76,6 +76,25 @@ TEST(DefocusCli, OutputsKeepTheInputsChannelTypesAndSayWhoMadeThem)
         EXPECT_EQ(all.channelformat(c), OIIO::TypeFloat);
 }
 
+TEST(DefocusCli, DataListOverridesWhichChannelsAreCarried)
+{
+    const std::string dir = scratchDir();
+    const std::string lens = "--lens:focal=35:fstop=1.4:focus=1.1";
+    auto r = runFocustool({"--samplescene:width=96:height=54", "-o:type=float", dir + "/in.exr", lens, "--defocus",
+                           "-o:type=float", dir + "/table.exr", dir + "/in.exr", lens, "--defocus:data=none",
+                           "-o:type=float", dir + "/none.exr"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const OIIO::ImageBuf in = readBack(dir + "/in.exr"), table = readBack(dir + "/table.exr"),
+                         none = readBack(dir + "/none.exr");
+    const int id = in.spec().channelindex("id");
+    const OIIO::ROI ids(0, 96, 0, 54, 0, 1, id, id + 1);
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(in, table, 0.0f, 0.0f, ids).maxerror, 0.0);  // the table: carried
+    EXPECT_GT(OIIO::ImageBufAlgo::compare(in, none, 0.0f, 0.0f, ids).maxerror, 0.0);   // data=none: blurred
+    r = runFocustool({dir + "/in.exr", lens, "--defocus:data=id,nosuch"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("data channel \"nosuch\" is not a channel of the image"), std::string::npos) << r.err;
+}
+
 TEST(DefocusCli, NeedsALens)
 {
     auto r = runFocustool({"--samplescene:width=8:height=8", "--defocus"});

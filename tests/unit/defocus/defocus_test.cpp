@@ -10,6 +10,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -557,6 +558,46 @@ TEST(Defocus, DataChannelNames)
     for (const char* name : {"R", "G", "B", "A", "diffuse.R", "Y", "rgba.A", "main.Combined.R", "main.Combined.A",
                              "main.DiffCol.G", "specular.B", "mask.A", "emission.R", "AR", "main.Shadow.R"})
         EXPECT_FALSE(focus::isDataChannel(name)) << name;
+}
+
+TEST(Defocus, ADataListOfOnesOwnReplacesThePassNameTable)
+{
+    // "holdout" is light by the table, IndexOB.X data; a near half (value 1) before a far one (value 2).
+    OIIO::ImageBuf image = focus::test::makeImage(32, 16, {"R", "G", "B", "A", "Z", "holdout", "IndexOB.X"});
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 32; ++x) {
+            const bool near = x < 16;
+            const float pixel[7] = {near ? 0.9f : 0.1f, 0.5f, 0.2f, 1.0f, near ? 1.0f : 8.0f, near ? 1.0f : 2.0f,
+                                    near ? 1.0f : 2.0f};
+            image.setpixel(x, y, pixel, 7);
+        }
+    focus::Lens lens;
+    lens.focalLength_mm = 50, lens.fNumber = 1.4, lens.focusDistance_mm = 3000, lens.sensorWidth_mm = 36;
+    // How many pixels of channel `name` hold a value the input never had (a blend of 1 and 2).
+    auto blended = [&](const std::optional<std::vector<std::string>>& listed, const char* name) {
+        focus::DefocusOptions options;
+        options.data.listed = listed;
+        OIIO::ImageBuf out;
+        EXPECT_TRUE(focus::defocus(out, image, lens, options)) << out.geterror();
+        const int c = out.spec().channelindex(name);
+        int count = 0;
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 32; ++x)
+                count += out.getchannel(x, y, 0, c) != 1.0f && out.getchannel(x, y, 0, c) != 2.0f;
+        return count;
+    };
+    EXPECT_GT(blended(std::nullopt, "holdout"), 0);  // the table: holdout is light, blurred
+    EXPECT_EQ(blended(std::nullopt, "IndexOB.X"), 0);
+    const std::vector<std::string> holdout{"holdout"};
+    EXPECT_EQ(blended(holdout, "holdout"), 0);  // the list: exactly its channels are data
+    EXPECT_GT(blended(holdout, "IndexOB.X"), 0);
+    EXPECT_GT(blended(std::vector<std::string>{}, "IndexOB.X"), 0);  // none: only depth is carried
+    focus::DefocusOptions options;
+    options.data.listed = std::vector<std::string>{"IndexMA.X"};
+    OIIO::ImageBuf out;
+    EXPECT_FALSE(focus::defocus(out, image, lens, options));
+    EXPECT_NE(out.geterror().find("data channel \"IndexMA.X\" is not a channel of the image"), std::string::npos)
+        << out.geterror();
 }
 
 TEST(Defocus, DataPassesKeepTheirValuesAcrossADepthEdge)

@@ -29,23 +29,23 @@ TEST(Opacity, AnOutputPixelIsOpaqueWhenEverySampleWithinReachIs)
 {
     const OIIO::ImageBuf image = halfOpaque(0.5f);
     const OIIO::ROI region = image.roi();
-    const std::vector<uint8_t> opaque = focus::detail::opaqueSupport(image, 1, region, 3, 0);
+    const std::vector<uint8_t> opaque = focus::detail::opaqueSupport(image, 1, region, 3, {}, 0);
     for (int y = 0; y < 20; ++y)
         for (int x = 0; x < 40; ++x)
             EXPECT_EQ(opaque[focus::detail::pixelIndex(region, x, y)], x + 3 < 20 ? 1 : 0) << x << "," << y;
     // Supersampled: output pixel x covers input pixels 2x and 2x + 1.
     const OIIO::ROI half(0, 20, 0, 10);
-    const std::vector<uint8_t> coarse = focus::detail::opaqueSupport(image, 2, half, 1, 0);
+    const std::vector<uint8_t> coarse = focus::detail::opaqueSupport(image, 2, half, 1, {}, 0);
     for (int x = 0; x < 20; ++x)
         EXPECT_EQ(coarse[focus::detail::pixelIndex(half, x, 4)], 2 * x + 1 + 1 < 20 ? 1 : 0) << x;
     // Without an alpha channel a flat pixel is opaque where it holds light (a black one holds no sample).
     OIIO::ImageBuf rgbz = focus::test::makeImage(8, 8, {"R", "G", "B", "Z"});
     OIIO::ImageBufAlgo::fill(rgbz, {0.5f, 0.5f, 0.5f, 3.0f});
-    const std::vector<uint8_t> all = focus::detail::opaqueSupport(rgbz, 1, rgbz.roi(), 2, 0);
+    const std::vector<uint8_t> all = focus::detail::opaqueSupport(rgbz, 1, rgbz.roi(), 2, {}, 0);
     EXPECT_EQ(std::count(all.begin(), all.end(), uint8_t(1)), 64);
     const float black[4] = {0.0f, 0.0f, 0.0f, 3.0f};
     rgbz.setpixel(0, 0, black, 4);
-    const std::vector<uint8_t> corner = focus::detail::opaqueSupport(rgbz, 1, rgbz.roi(), 2, 0);
+    const std::vector<uint8_t> corner = focus::detail::opaqueSupport(rgbz, 1, rgbz.roi(), 2, {}, 0);
     EXPECT_EQ(std::count(corner.begin(), corner.end(), uint8_t(1)), 64 - 9);
 }
 
