@@ -333,8 +333,10 @@ std::function<void(float)> Session::progress(const std::string& label)
     return [label, &e = err](float done) {
         const int width = 40;
         const int filled = std::clamp(int(done * width + 0.5f), 0, width);
-        e << "\r" << label << " [" << std::string(size_t(filled), '#') << std::string(size_t(width - filled), ' ')
-          << "] " << int(done * 100.0f + 0.5f) << "%" << (done >= 1.0f ? "\n" : "") << std::flush;
+        const std::string bar = label + " [" + std::string(size_t(filled), '#') + std::string(size_t(width - filled), ' ')
+                                + "] " + std::to_string(int(done * 100.0f + 0.5f)) + "%";
+        // Done: the bar is wiped, so the terminal shows what follows (a warning, the next command's bar) alone.
+        e << "\r" << (done >= 1.0f ? std::string(bar.size(), ' ') + "\r" : bar) << std::flush;
     };
 }
 
