@@ -3,6 +3,8 @@
 // radiance over the lens, as maps an adaptive sampler can use — and the measurements of §4.1 that check them.
 // ImageBufAlgo style: errors go to dst.errorfmt(), results never depend on nthreads.
 #pragma once
+#include <functional>
+
 #include <OpenImageIO/imagebuf.h>
 
 #include "focus/lens.h"
@@ -33,6 +35,8 @@ struct FrequencyOptions {
     double quality = 1000.0;
     int maxLensSamples = 2500;  ///< N_l: the most lens samples per pixel (§4.5)
     SampleOptions samples;      ///< how the input's depth is read
+    /// Called with the share done (0–1), by one thread at a time, the last call with 1; may be empty.
+    std::function<void(float)> progress;
     FrequencyStats* stats = nullptr;
 };
 

@@ -4,6 +4,8 @@
 // reconstruction from a constant number of neighbours (§3.4.3). ImageBufAlgo style: errors go to
 // dst.errorfmt(), results never depend on nthreads.
 #pragma once
+#include <functional>
+
 #include <OpenImageIO/imagebuf.h>
 
 #include "focus/frequency.h"
@@ -66,6 +68,8 @@ struct RefocusOptions {
     /// maps into every pixel near it: dropped (their depth made unusable) or clamped, as defocus() sees them
     /// (non_finite.h); RefocusStats::nonFiniteSamples counts them.
     NonFinitePolicy nonFinite = NonFinitePolicy::Drop;
+    /// Called with the share of the rays traced (0–1), by one thread at a time, the last call with 1; may be empty.
+    std::function<void(float)> progress;
     RefocusStats* stats = nullptr;
 };
 

@@ -8,6 +8,7 @@
 // (mm) and "focus:sceneUnits" (the unit of Z and of the matrices).
 #pragma once
 #include <cstdint>
+#include <functional>
 
 #include <OpenImageIO/imagebuf.h>
 
@@ -30,6 +31,8 @@ struct PinholeOptions {
     int supersample = 1;
     uint32_t seed = 0;  ///< the jitter's; each pixel draws from its own stream
     uint64_t maxMemory_bytes = 0;  ///< what the image may take; 0 = defaultMaxMemory_bytes() (image_io.h)
+    /// Called with the share done (0–1), by one thread at a time, the last call with 1; may be empty.
+    std::function<void(float)> progress;
     RenderStats* stats = nullptr;
 };
 
@@ -61,6 +64,8 @@ struct ThinLensOptions {
     /// aperture integral, what Soler et al. 2009 §4.1 measure to validate a predicted lens variance.
     bool lensVariance = false;
     uint64_t maxMemory_bytes = 0;  ///< as PinholeOptions
+    /// Called with the share done (0–1), by one thread at a time, the last call with 1; may be empty.
+    std::function<void(float)> progress;
     RenderStats* stats = nullptr;
 };
 

@@ -10,6 +10,7 @@
 // depend on nthreads.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +76,8 @@ struct VolumeOptions {
     double maxSampleThickness = 0.0;
     /// What the image and its deep samples may take; 0 = defaultMaxMemory_bytes() (image_io.h).
     uint64_t maxMemory_bytes = 0;
+    /// Called with the share done (0–1), by one thread at a time, the last call with 1; may be empty.
+    std::function<void(float)> progress;
 };
 
 /// dst ← a deep image (R, G, B, A premultiplied, Z, ZBack) of `volume` through `camera`: volume samples

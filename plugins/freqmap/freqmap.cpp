@@ -69,6 +69,7 @@ bool runFreqmap(focus::Session& s, const focus::Modifiers& m, const std::vector<
     std::string why;
     if (!readOptions(m, options, why))
         return s.fail("--freqmap: " + why);
+    options.progress = s.progress("freqmap");
     auto maps = std::make_shared<OIIO::ImageBuf>();
     if (!focus::frequencyMaps(*maps, *top->buf, lens, options, {}, s.nthreads))
         return s.fail("--freqmap: " + maps->geterror());

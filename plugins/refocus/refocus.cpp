@@ -86,6 +86,7 @@ bool runRefocus(focus::Session& s, const focus::Modifiers& m, const std::vector<
     options.stats = &stats;
     if (!readOptions(m, options, why))
         return s.fail("--refocus: " + why);
+    options.progress = s.progress("refocus");
     auto result = std::make_shared<OIIO::ImageBuf>();
     if (!focus::refocus(*result, *top->buf, lens, options, {}, s.nthreads))
         return s.fail("--refocus " + top->name + ": " + result->geterror());

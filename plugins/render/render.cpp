@@ -65,6 +65,7 @@ bool renderMode(Session& s, const Modifiers& m, const focus::Scene& scene, const
         focus::ThinLensOptions opt;
         opt.stats = &stats;
         opt.maxMemory_bytes = s.maxMemory_bytes;
+        opt.progress = s.progress("render");
         if (!readCommonOptions(m, opt.width, opt.height, opt.seed, why) || !m.getInt("spp", opt.samplesPerPixel, &why))
             return false;
         return focus::renderThinLens(image, scene, s.lens, opt, {}, s.nthreads);
@@ -72,6 +73,7 @@ bool renderMode(Session& s, const Modifiers& m, const focus::Scene& scene, const
     focus::DeepOptions opt;
     opt.stats = &stats;
     opt.maxMemory_bytes = s.maxMemory_bytes;
+    opt.progress = s.progress("render");
     if (!readCommonOptions(m, opt.width, opt.height, opt.seed, why) || !m.getInt("supersample", opt.supersample, &why))
         return false;
     if (mode == "pinhole")

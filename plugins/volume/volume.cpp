@@ -91,6 +91,7 @@ bool vdbDeep(Session& s, const Modifiers& m, const Args&)
         || !getVolumeOptions(m, options, why))
         return s.fail("--vdbdeep: " + why);
     options.maxMemory_bytes = s.maxMemory_bytes;
+    options.progress = s.progress("vdbdeep");
     auto image = std::make_shared<OIIO::ImageBuf>();
     if (!focus::volumeToDeep(*image, volume, *camera, options, {}, s.nthreads))
         return s.fail("--vdbdeep: " + path + ": " + image->geterror());

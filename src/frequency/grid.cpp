@@ -11,6 +11,7 @@
 #include "frequency/occluders.h"
 #include "frequency/samples.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 #include "util/sampling.h"
 
 namespace focus::detail {
@@ -254,8 +255,10 @@ bool analyseGrid(const OIIO::ImageBuf& src, const Lens& lens, const FrequencyOpt
     }
     std::atomic<long long> occluders{0};
     const RayAnalysis analyse{grid.surfaces, occlusion, window, options, ringWindow_px, grid.spread};
+    Progress done(options.progress, int64_t(grid.points.size()));
     OIIO::parallel_for(int64_t(0), int64_t(grid.points.size()), [&](int64_t i) {
         grid.points[size_t(i)] = analyse(grid.points[size_t(i)].x, grid.points[size_t(i)].y, occluders);
+        done.add(1);
     }, parallelItems(nthreads));
     grid.silhouettes = (long long)occlusion.silhouettes();
     grid.occluders = occluders.load();

@@ -12,6 +12,7 @@
 #include "refocus/gaussian_splat.h"
 #include "refocus/importance_sampling.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 #include "refocus/reconstruction_check.h"
 #include "focus/defocus.h"
 #include "util/roi_index.h"
@@ -184,6 +185,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
     const std::vector<Imath::V2d> positions = image.centres();
     std::vector<float> values(image.pixels.size() * nch);
     std::atomic<long long> rays{0};
+    Progress done(options.progress, roi.height());
     // Rows apart (a pixel's rays range over a thousandfold), taken one at a time.
     forEachBalanced(int64_t(roi.height()), nthreads, [&](int64_t row) {
         std::vector<double> mean(nch), more(nch);
@@ -196,6 +198,7 @@ bool refocusAdaptive(OIIO::ImageBuf& out, const OIIO::ImageBuf& deepSrc, const D
                 values[i * nch + c] = float(mean[c]);
         }
         rays += rowRays;
+        done.add(1);
     });
     // §3.4.3: a constant number of neighbours per pixel, Gaussian-weighted (a quadratic fit where sparse).
     gaussianReconstruct(out, positions, values, options.neighbours, roi, nthreads);

@@ -14,6 +14,7 @@
 #include "refocus/deep_ray_march.h"
 #include "frequency/maps.h"
 #include "util/parallel.h"
+#include "util/progress.h"
 #include "refocus/adaptive.h"
 
 namespace focus {
@@ -42,6 +43,7 @@ long long refocusUniform(OIIO::ImageBuf& out, const detail::DeepRayMarcher& marc
 {
     const size_t nch = marcher.channels().size();
     const int n = options.spp;
+    detail::Progress done(options.progress, roi.height());
     OIIO::parallel_for(int64_t(roi.ybegin), int64_t(roi.yend), [&](int64_t y64) {
         const int y = int(y64);
         std::vector<double> sum(nch);
@@ -51,6 +53,7 @@ long long refocusUniform(OIIO::ImageBuf& out, const detail::DeepRayMarcher& marc
             for (size_t c = 0; c < nch; ++c)
                 pixel[c] = float(sum[c]);
         }
+        done.add(1);
     }, detail::parallelItems(nthreads));
     return (long long)roi.npixels() * n;
 }

@@ -10,6 +10,7 @@
 
 #include "render/ray_intersect.h"
 #include "render/surface_shading.h"
+#include "util/progress.h"
 #include "focus/render.h"
 #include "focus/scene.h"
 
@@ -74,17 +75,21 @@ private:
 };
 
 /// Calls pixel(x, y, context) for every pixel of `roi` on up to `nthreads` threads, in small tiles so that
-/// costly and cheap regions spread evenly; each tile has its own TraceContext, counted into `counter`.
+/// costly and cheap regions spread evenly; each tile has its own TraceContext, counted into `counter`, and its
+/// pixels into `progress` (may be empty).
 template <class PixelFn>
-void renderPixels(OIIO::ROI roi, int nthreads, RayCounter& counter, PixelFn&& pixel)
+void renderPixels(OIIO::ROI roi, int nthreads, RayCounter& counter, const std::function<void(float)>& progress,
+                  PixelFn&& pixel)
 {
     const OIIO::paropt tiles(nthreads, OIIO::paropt::SplitDir::Tile, 1024);  // 8×8-pixel tiles
+    Progress done(progress, int64_t(roi.npixels()));
     OIIO::ImageBufAlgo::parallel_image(roi, tiles, [&](OIIO::ROI tile) {
         TraceContext context;
         for (int y = tile.ybegin; y < tile.yend; ++y)
             for (int x = tile.xbegin; x < tile.xend; ++x)
                 pixel(x, y, context);
         counter.add(context);
+        done.add(int64_t(tile.npixels()));
     });
 }
 

@@ -76,7 +76,7 @@ bool renderDeep(OIIO::ImageBuf& dst, const Scene& scene, const DeepOptions& opti
     }
     std::vector<std::vector<detail::DeepSample>> pixels(film.roi.npixels());
     detail::RayCounter counter;
-    detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {
+    detail::renderPixels(film.roi, nthreads, counter, options.progress, [&](int x, int y, detail::TraceContext& context) {
         const size_t index = detail::pixelIndex(film.roi, x, y);
         deepPixel(scene, film, options, x, y, context, pixels[index]);
     });

@@ -24,7 +24,7 @@ bool renderPinhole(OIIO::ImageBuf& dst, const Scene& scene, const PinholeOptions
     }
     detail::RayCounter counter;
     const int rays = options.supersample * options.supersample;
-    detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {
+    detail::renderPixels(film.roi, nthreads, counter, options.progress, [&](int x, int y, detail::TraceContext& context) {
         Imath::C3f colour(0.0f);
         double alpha = 0.0, nearest = INFINITY;
         int nearestShape = -1;

@@ -119,7 +119,7 @@ bool renderThinLens(OIIO::ImageBuf& dst, const Scene& scene, const Lens& lens, c
     }
     detail::RayCounter counter;
     const int n = options.samplesPerPixel;
-    detail::renderPixels(film.roi, nthreads, counter, [&](int x, int y, detail::TraceContext& context) {
+    detail::renderPixels(film.roi, nthreads, counter, options.progress, [&](int x, int y, detail::TraceContext& context) {
         Imath::C3f colour(0.0f);
         double alpha = 0.0;
         for (int s = 0; s < n; ++s) {

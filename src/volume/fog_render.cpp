@@ -1,5 +1,7 @@
 #include "volume/fog_render.h"
 
+#include "util/progress.h"
+
 #include <atomic>
 #include <cmath>
 
@@ -78,11 +80,12 @@ OIIO::ImageSpec FogRender::spec(const std::vector<std::string>& channels, bool d
     return filmSpec(frame_, film_, channels, deep);
 }
 
-void FogRender::marchPixels(int nthreads,
+void FogRender::marchPixels(int nthreads, const std::function<void(float)>& progress,
                             const std::function<bool(int, int, const std::vector<FogStep>&)>& pixel) const
 {
     const OIIO::paropt tiles(nthreads, OIIO::paropt::SplitDir::Tile, 1024);  // 8×8-pixel tiles, as the renderer's
     std::atomic<bool> stopped{false};
+    Progress done(progress, int64_t(film_.roi.npixels()));
     OIIO::ImageBufAlgo::parallel_image(film_.roi, tiles, [&](OIIO::ROI tile) {
         FogProbe probe(field_);
         std::vector<FogStep> steps;
@@ -93,6 +96,7 @@ void FogRender::marchPixels(int nthreads,
                 if (!pixel(x, y, steps))
                     stopped = true;
             }
+        done.add(int64_t(tile.npixels()));
     });
 }
 

@@ -49,8 +49,10 @@ public:
 
     /// Calls pixel(x, y, steps) for every pixel of roi() on up to `nthreads` threads, `steps` being the fog
     /// steps of the ray through the pixel's centre, front to back, until its transmittance is below
-    /// kOpaqueTransmittance. Once a call returns false the pixels left are skipped.
-    void marchPixels(int nthreads, const std::function<bool(int, int, const std::vector<FogStep>&)>& pixel) const;
+    /// kOpaqueTransmittance. Once a call returns false the pixels left are skipped. The share of pixels done goes
+    /// to `progress` (may be empty).
+    void marchPixels(int nthreads, const std::function<void(float)>& progress,
+                     const std::function<bool(int, int, const std::vector<FogStep>&)>& pixel) const;
 
 private:
     FogRender(const FogVolume& volume, const VolumeCamera& camera, const VolumeOptions& options);

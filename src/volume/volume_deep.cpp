@@ -160,7 +160,7 @@ bool volumeToDeep(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCame
     SampleBudget budget((limit_bytes - frame_bytes) / kSampleBytes);
     std::atomic<bool> overBudget{false};
     std::vector<std::vector<VolumeSample>> pixels(frame.npixels());
-    render->marchPixels(nthreads, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
+    render->marchPixels(nthreads, options.progress, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
         const double most = mostSamples(steps.size(), bounds.maxAlpha);
         if (!budget.reserve(most)) {
             overBudget = true;

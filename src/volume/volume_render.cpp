@@ -21,7 +21,7 @@ bool renderVolume(OIIO::ImageBuf& dst, const FogVolume& volume, const VolumeCame
         dst.errorfmt("renderVolume: {}", problem);
         return false;
     }
-    render->marchPixels(nthreads, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
+    render->marchPixels(nthreads, options.progress, [&](int x, int y, const std::vector<detail::FogStep>& steps) {
         detail::ColourD colour(0.0);
         double transmittance = 1.0;
         for (const detail::FogStep& step : steps) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <cmath>
@@ -139,6 +141,34 @@ TEST(Refocus, ATinyApertureGivesTheFlattenedDeepImage)
                               OIIO::ImageBufAlgo::flatten(deep));
     std::cout << "[ refocus ] tiny aperture, edges.json deep: largest difference from flatten " << worst << "\n";
     EXPECT_LT(worst, 1e-5f);
+}
+
+TEST(Refocus, EveryLongCallReportsItsProgressEndingAtOne)
+{
+    const focus::Scene scene = loadSample("edges.json");
+    const focus::Lens lens = sceneLens(scene, 2.0, 1.0);
+    auto ends = [](const std::vector<float>& told) {
+        return !told.empty() && told.back() == 1.0f && std::is_sorted(told.begin(), told.end());
+    };
+    std::vector<float> rendering;
+    focus::DeepOptions render = renderOptions(48, 32);
+    render.progress = [&](float done) { rendering.push_back(done); };
+    OIIO::ImageBuf deep;
+    ASSERT_TRUE(focus::renderDeep(deep, scene, render)) << deep.geterror();
+    EXPECT_TRUE(ends(rendering));
+    for (bool isAdaptive : {false, true}) {
+        std::vector<float> tracing;
+        focus::RefocusOptions options = isAdaptive ? adaptive(100.0) : uniform(4);
+        options.progress = [&](float done) { tracing.push_back(done); };
+        refocused(deep, lens, options);
+        EXPECT_TRUE(ends(tracing)) << (isAdaptive ? "adaptive" : "uniform");
+    }
+    std::vector<float> mapping;
+    focus::FrequencyOptions frequency;
+    frequency.progress = [&](float done) { mapping.push_back(done); };
+    OIIO::ImageBuf maps;
+    ASSERT_TRUE(focus::frequencyMaps(maps, deep, lens, frequency)) << maps.geterror();
+    EXPECT_TRUE(ends(mapping));
 }
 
 TEST(Refocus, ALargeApertureMatchesTheThinLensRenderBetterThanDefocusAtSilhouettes)

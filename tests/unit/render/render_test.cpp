@@ -142,7 +142,9 @@ TEST(Render, HeaderCarriesTheCamera)
 {
     const focus::Scene scene = loadSample("edges.json");
     OIIO::ImageBuf rendered;
-    ASSERT_TRUE(focus::renderPinhole(rendered, scene, {48, 32}));
+    focus::PinholeOptions size;
+    size.width = 48, size.height = 32;
+    ASSERT_TRUE(focus::renderPinhole(rendered, scene, size));
     const OIIO::ImageSpec spec = throughExr(rendered).spec();
     Imath::M44f toNDC;
     ASSERT_TRUE(spec.getattribute("worldToNDC", OIIO::TypeMatrix44, &toNDC));
