@@ -7,7 +7,7 @@
 #include <atomic>
 #include <cmath>
 
-#include "math/fft_radix2.h"
+#include "math/fft_float.h"
 #include "frequency/occluders.h"
 #include "frequency/samples.h"
 #include "util/parallel.h"

@@ -3,7 +3,7 @@
 
 #include <OpenImageIO/parallel.h>
 
-#include "math/fft_radix2.h"
+#include "math/fft_float.h"
 #include "frequency/maps.h"
 #include "util/parallel.h"
 #include "frequency/spectrum.h"

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <complex>
 
-#include "math/fft_radix2.h"
 
 namespace focus::detail {
 
@@ -23,7 +22,7 @@ PixelPlanes pixelPlanes(const OIIO::ImageBuf& image, const std::vector<int>& cha
 
 int SpectrumWindow::ringsFor(int n) { return int(std::ceil(n / std::sqrt(2.0))) + 1; }
 
-SpectrumWindow::SpectrumWindow(int n) : n_(n), rings_(ringsFor(n))
+SpectrumWindow::SpectrumWindow(int n) : n_(n), rings_(ringsFor(n)), fft_(FftPlan::make(n))
 {
     hann_.resize(size_t(n));
     for (int i = 0; i < n; ++i)
@@ -48,6 +47,16 @@ double RadialSpectrum::acPower() const
 namespace {
 
 using Complex = std::complex<double>;
+
+/// data ← its 2-D DFT through the window's plan (in float: the rings sum thousands of powers, far above float's
+/// rounding).
+void transform(std::vector<Cf>& data, const SpectrumWindow& window)
+{
+    std::vector<Cf> scratch(8 * size_t(window.size()));
+    window.fft().forward2d(data.data(), scratch.data());
+}
+
+Complex at(const std::vector<Cf>& data, size_t k) { return {data[k].re, data[k].im}; }
 
 /// Hann-weighted mean of channel c of the accepted pixels.
 double weightedMean(const PixelPlanes& image, const SpectrumWindow& window, int x0, int y0,
@@ -84,7 +93,7 @@ struct WindowChannel {
 
 /// data ← the window of two real channels as one complex signal, real + i·imaginary, each less its mean and
 /// Hann-weighted; masked-out pixels are 0 (they stand at the mean). A null image is a channel of zeros.
-void fillWindow(std::vector<Complex>& data, const SpectrumWindow& window, int x0, int y0,
+void fillWindow(std::vector<Cf>& data, const SpectrumWindow& window, int x0, int y0,
                 const std::vector<uint8_t>& mask, WindowChannel real, WindowChannel imaginary)
 {
     const int n = window.size();
@@ -95,12 +104,12 @@ void fillWindow(std::vector<Complex>& data, const SpectrumWindow& window, int x0
         for (int i = 0; i < n; ++i) {
             const size_t k = size_t(j) * n + i;
             if (!mask[k]) {
-                data[k] = 0.0;
+                data[k] = Cf{};
                 continue;
             }
             const double re = real.image->at(x0 + i, y0 + j, real.channel) - meanRe;
             const double im = imaginary.image ? imaginary.image->at(x0 + i, y0 + j, imaginary.channel) - meanIm : 0.0;
-            data[k] = window.weight(i, j) * Complex(re, im);
+            data[k] = {float(window.weight(i, j) * re), float(window.weight(i, j) * im)};
         }
 }
 
@@ -111,16 +120,16 @@ RadialSpectrum maskedPowerSpectrum(const PixelPlanes& image, const SpectrumWindo
 {
     const int n = window.size();
     RadialSpectrum spectrum{n, std::vector<double>(size_t(window.rings()), 0.0)};
-    std::vector<Complex> data(size_t(n) * n);
+    std::vector<Cf> data(size_t(n) * n);
     // Two real channels share one complex transform: |A(k)|² + |B(k)|² = (|F(k)|² + |F(−k)|²)/2, and k and
     // −k lie in one ring, so the ring sums of |F|² are those of the two channels' power.
     for (int c = 0; c < image.channels; c += 2) {
         const WindowChannel second{c + 1 < image.channels ? &image : nullptr, c + 1};
         fillWindow(data, window, x0, y0, mask, {&image, c}, second);
-        fft2d(data, n);
+        transform(data, window);
         for (int ky = 0; ky < n; ++ky)
             for (int kx = 0; kx < n; ++kx)
-                spectrum.power[size_t(window.ring(kx, ky))] += std::norm(data[size_t(ky) * n + kx]);
+                spectrum.power[size_t(window.ring(kx, ky))] += std::norm(at(data, size_t(ky) * n + kx));
     }
     const double scale = normalisation(window, mask, image.channels);
     for (double& p : spectrum.power)
@@ -133,15 +142,15 @@ RadialSpectrum crossPowerSpectrum(const PixelPlanes& a, const PixelPlanes& b, co
 {
     const int n = window.size();
     RadialSpectrum spectrum{n, std::vector<double>(size_t(window.rings()), 0.0)};
-    std::vector<Complex> data(size_t(n) * n);
+    std::vector<Cf> data(size_t(n) * n);
     const std::vector<uint8_t> all(size_t(n) * n, 1);
     for (int c = 0; c < a.channels; ++c) {
         fillWindow(data, window, x0, y0, all, {&a, c}, {&b, c});
-        fft2d(data, n);
+        transform(data, window);
         // With F the transform of a + ib: Re(A(k)·B̄(k)) = Im(F(k)·F(−k)) / 2.
         for (int ky = 0; ky < n; ++ky)
             for (int kx = 0; kx < n; ++kx) {
-                const Complex f = data[size_t(ky) * n + kx], g = data[size_t((n - ky) % n) * n + (n - kx) % n];
+                const Complex f = at(data, size_t(ky) * n + kx), g = at(data, size_t((n - ky) % n) * n + (n - kx) % n);
                 spectrum.power[size_t(window.ring(kx, ky))] += 0.5 * (f * g).imag();
             }
     }

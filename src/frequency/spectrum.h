@@ -2,9 +2,12 @@
 // estimator reads the spatial content of the visible surface, and what the validation measures (§4.1).
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
+
+#include "math/fft_float.h"
 
 namespace focus::detail {
 
@@ -29,11 +32,14 @@ public:
     int rings() const { return rings_; }
     double weight(int i, int j) const { return hann_[size_t(i)] * hann_[size_t(j)]; }
     int ring(int kx, int ky) const { return ring_[size_t(ky) * n_ + kx]; }
+    /// The window's 2-D transform: the fft method's FftPlan (math/fft_float.h), made once per window.
+    const FftPlan& fft() const { return *fft_; }
 
 private:
     int n_, rings_;
     std::vector<double> hann_;
     std::vector<int> ring_;
+    std::shared_ptr<const FftPlan> fft_;
 };
 
 /// Power per ring, normalised (Parseval) so that the rings sum to the Hann²-weighted variance of the window's

@@ -90,6 +90,8 @@ int fftSize(int atLeast)
     return n;
 }
 
+bool isPowerOfTwo(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
 bool haveFftw()
 {
 #ifdef FOCUS_WITH_FFTW

@@ -1,7 +1,7 @@
-// The complex float FFT of the fast layered defocus's per-slab convolutions (Potmesil & Chakravarty §5: a slab
-// of one circle of confusion is a convolution, cheapest in the frequency domain). Sizes 2^a·3^b·5^c, so that a
-// tile padded by a PSF's radius needs little more padding; fft_radix2.h's double transform serves the small
-// windows of the frequency estimator.
+// The complex float FFT: the fast layered defocus's per-slab convolutions (Potmesil & Chakravarty §5: a slab of
+// one circle of confusion is a convolution, cheapest in the frequency domain) and the frequency estimator's
+// windowed spectra (Soler et al. §3.1). Sizes 2^a·3^b·5^c, so that a tile padded by a PSF's radius needs little
+// more padding.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -19,6 +19,9 @@ inline Cf operator*(Cf a, Cf b) { return {a.re * b.re - a.im * b.im, a.re * b.im
 
 /// The smallest n ≥ atLeast whose only prime factors are 2, 3 and 5.
 int fftSize(int atLeast);
+
+/// True for 1, 2, 4, 8, …
+bool isPowerOfTwo(int n);
 
 /// The transform behind an FftPlan. FFTW (GPL-2+) where the build found it (CMake option FOCUS_WITH_FFTW); the
 /// built-in Stockham transform, under the project's own licence, otherwise and always on request.

@@ -4,7 +4,6 @@
 #include "focus/frequency.h"
 #include "focus/samples.h"
 
-#include "math/fft_radix2.h"
 #include "frequency/occluders.h"
 #include "frequency/samples.h"
 #include "frequency/spectrum.h"
@@ -19,36 +18,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <complex>
 #include <random>
 
 namespace {
 
-using Complex = std::complex<double>;
 namespace detail = focus::detail;
-
-// ---- FFT -----------------------------------------------------------------------------------------------------
-
-TEST(FrequencyFft, MatchesTheDirectDft)
-{
-    std::mt19937 rng(3);
-    std::normal_distribution<double> normal;
-    const int n = 16;
-    std::vector<Complex> data(size_t(n) * n), direct(size_t(n) * n);
-    for (Complex& c : data)
-        c = {normal(rng), normal(rng)};
-    for (int ky = 0; ky < n; ++ky)
-        for (int kx = 0; kx < n; ++kx)
-            for (int y = 0; y < n; ++y)
-                for (int x = 0; x < n; ++x)
-                    direct[size_t(ky) * n + kx] +=
-                        data[size_t(y) * n + x] * std::polar(1.0, -2.0 * M_PI * (double(kx) * x + double(ky) * y) / n);
-    detail::fft2d(data, n);
-    for (size_t i = 0; i < data.size(); ++i)
-        EXPECT_LT(std::abs(data[i] - direct[i]), 1e-9) << i;
-    EXPECT_TRUE(detail::isPowerOfTwo(64));
-    EXPECT_FALSE(detail::isPowerOfTwo(48));
-}
 
 // ---- Windowed spectra ----------------------------------------------------------------------------------------
 

@@ -107,6 +107,8 @@ TEST(FftSize, IsTheNextProductOfTwosThreesAndFives)
     EXPECT_EQ(focus::detail::fftSize(97), 100);
     EXPECT_EQ(focus::detail::fftSize(257), 270);
     EXPECT_THROW(FftPlan::make(7, FftEngine::Builtin), std::invalid_argument);
+    EXPECT_TRUE(focus::detail::isPowerOfTwo(64));
+    EXPECT_FALSE(focus::detail::isPowerOfTwo(48));
 }
 
 TEST(FftEngines, ThisBuildUsesFftwWhereItWasFound)
