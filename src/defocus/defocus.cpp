@@ -204,11 +204,14 @@ DefocusStats::Layer layerRecord(const std::string& name, const OIIO::ImageSpec& 
     return layer;
 }
 
+/// A layer as messages name it: its prefix, or "(unprefixed)" for channels without one.
+std::string layerLabel(const std::string& name) { return name.empty() ? "(unprefixed)" : name; }
+
 std::string layerNames(const std::vector<detail::ChannelLayer>& layers)
 {
     std::vector<std::string> names;
     for (const detail::ChannelLayer& l : layers)
-        names.push_back(l.name.empty() ? "(unprefixed)" : l.name);
+        names.push_back(layerLabel(l.name));
     return OIIO::Strutil::join(names, ", ");
 }
 
@@ -275,7 +278,7 @@ bool defocusLayers(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
         if (options.progress)
             one.progress = [&, i](float f) { options.progress((float(i) + f) / float(layers.size())); };
         if (!defocusLayer(refocused, part, lens, one, roi, nthreads)) {
-            dst.errorfmt("layer {}: {}", layer.name.empty() ? "(unprefixed)" : layer.name, refocused.geterror());
+            dst.errorfmt("layer {}: {}", layerLabel(layer.name), refocused.geterror());
             return false;
         }
         OIIO::ImageSpec& spec = refocused.specmod();
@@ -287,15 +290,16 @@ bool defocusLayers(OIIO::ImageBuf& dst, const OIIO::ImageBuf& src, const Lens& l
         total.maxCocDiameter_px = std::max(total.maxCocDiameter_px, stats.maxCocDiameter_px);
         total.layers.push_back(
             layerRecord(layer.name, part.spec(), part.spec().channelindex(one.depthChannel), options.data));
-        OIIO::ImageBuf joined;
-        if (!all.initialized())
+        if (!all.initialized()) {
             all = std::move(refocused);
-        else if (!OIIO::ImageBufAlgo::channel_append(joined, all, refocused, {}, nthreads)) {
+            continue;
+        }
+        OIIO::ImageBuf joined;
+        if (!OIIO::ImageBufAlgo::channel_append(joined, all, refocused, {}, nthreads)) {
             dst.errorfmt("{}", joined.geterror());
             return false;
         }
-        else
-            all = std::move(joined);
+        all = std::move(joined);
     }
     // Back into src's channel order, then what the processors added.
     std::vector<int> order;

@@ -142,9 +142,11 @@ bool checkImageFile(const std::string& path, int subimage, uint64_t maxMemory_by
     OIIO::ImageSpec read;
     if (!readSpec(path, subimage, exr, read, &why))
         return failWith(path, why, error);
-    if (const detail::ExrHeader footprint = footprintOf(read);
-        !exr && !checkMemory(footprint, readMemory_bytes(footprint, 0), limit, &why))
-        return failWith(path, why, error);
+    if (!exr) {  // checkExr() weighed an OpenEXR file before its spec was read
+        const detail::ExrHeader footprint = footprintOf(read);
+        if (!checkMemory(footprint, readMemory_bytes(footprint, 0), limit, &why))
+            return failWith(path, why, error);
+    }
     if (spec)
         *spec = read;
     return true;
