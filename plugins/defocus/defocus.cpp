@@ -45,6 +45,8 @@ const std::vector<std::pair<std::string, std::string>> kDefocusModifiers = {
     {"matte", "layered, fft: 1 = add a channel focus, the pixel's coverage by surfaces within the depth of field"},
     {"slab", "layered, fft: slab width in CoC radius near focus, px (default 1; far from it 1/8 of the radius)"},
     {"fftmerge", "fft: tables at most this many ladder steps apart share one within a slab (default 0: exact)"},
+    {"cell", "layered, fft: widest cell of the coarse grids wide blurs merge their in-fill on (and with fft "
+             "convolve on), px: 1, 2, 4, 8 or 16 (default 16; 1 = the output's own pixels)"},
     {"infill", "layered, fft: 1 = estimate hidden surfaces from neighbouring pixels (default), 0 = leave them empty"},
     {"interp", "between PSF tables: nearest (default, as the paper) or linear"},
     {"tolerance", "largest L1 difference between neighbouring PSF tables, in (0, 2] (default 0.02)"},
@@ -165,6 +167,7 @@ bool readMethodOptions(const focus::Modifiers& m, focus::DefocusOptions& options
 {
     return readChoice(m, "method", focus::parseDefocusMethod, {"fft", "layered", "potmesil"}, options.method, why)
            && m.getInt("fftmerge", options.fftMergedLevels, 0, kMostInt, &why)
+           && m.getInt("cell", options.coarsestCell_px, 1, 16, &why)
            && m.getFlag("coc", options.cocChannel, &why) && m.getFlag("matte", options.focusMatte, &why)
            && m.getFlag("infill", options.inFill, &why)
            && readNumber(m, "slab", options.slabWidth_px, positive, "be a positive number of px", why);

@@ -104,6 +104,8 @@ bool checkRequest(const OIIO::ImageBuf& src, const Lens& lens, const DefocusOpti
         *error = "the slab widths must be positive numbers";
     else if (options.fftMergedLevels < 0)
         *error = "the merged table levels of method=fft must not be negative";
+    else if (options.coarsestCell_px < 1 || options.coarsestCell_px > 16 || !detail::isPowerOfTwo(options.coarsestCell_px))
+        *error = "the coarsest cell must be 1, 2, 4, 8 or 16 px";
     else
         *error = validateDepthInterpretation(options.depth);
     return error->empty();

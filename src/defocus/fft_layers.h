@@ -13,9 +13,11 @@ namespace focus::detail {
 /// and in CoC radius by at most a factor (1 + ε/4)^mergedLevels (the ladder's widest step). A group is
 /// convolved in the frequency domain (per output tile padded by the group's radius) where that is cheaper than
 /// spreading its fragments one by one; the others spread as compositeLayers spreads them. Returns the number
-/// of (slab, table) convolutions. The result does not depend on nthreads, bit for bit. Each slab's fragments are
+/// of (slab, table) convolutions. A slab whose tables keep 24 cells of radius on cells of 2 to coarsestCell_px
+/// output pixels a side convolves on the coarsest such cells where that costs less (the cells' splat, mean and
+/// bilinear read-back blur a further ≈ 0.65 cell); 1 keeps every slab on the output's pixels. The result does not depend on nthreads, bit for bit. Each slab's fragments are
 /// freed once it is spread, so that the background slab, spread last and widest, finds the front slabs' memory
 /// free for its tiles and spectra: the field holds no fragments after.
-int compositeLayersFft(const LayerJob& job, int mergedLevels);
+int compositeLayersFft(const LayerJob& job, int mergedLevels, int coarsestCell_px);
 
 }  // namespace focus::detail

@@ -259,8 +259,11 @@ void finishSlabs(FragmentField& field, int nthreads)
 {
     OIIO::parallel_for(int64_t(0), int64_t(field.slabs.size()), [&](int64_t i) {
         SlabFragments& slab = field.slabs[size_t(i)];
-        for (float r : slab.own.radius_px)
+        slab.minAbsRadius_px = slab.own.size() > 0 ? HUGE_VAL : 0.0;
+        for (float r : slab.own.radius_px) {
             slab.maxAbsRadius_px = std::max(slab.maxAbsRadius_px, double(std::abs(r)));
+            slab.minAbsRadius_px = std::min(slab.minAbsRadius_px, double(std::abs(r)));
+        }
     }, parallelItems(nthreads));
     for (const SlabFragments& slab : field.slabs)
         field.fragments += (long long)slab.size();

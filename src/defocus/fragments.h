@@ -52,6 +52,7 @@ struct SlabFragments {
     FragmentRows own, fills;
     int maxTableRadius = 0;           ///< largest table any fragment spreads with
     double maxAbsRadius_px = 0.0;     ///< largest |radius| of the slab's fragments
+    double minAbsRadius_px = 0.0;     ///< smallest |radius| of the samples' fragments (0 when it holds none)
 
     size_t size() const { return own.size() + fills.size(); }
     /// Frees both parts' storage.

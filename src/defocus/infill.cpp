@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "util/parallel.h"
 #include "util/heap.h"
@@ -23,6 +24,11 @@ constexpr int kLastStep = UINT16_MAX - 2;  // its next ring's step is not kUnkno
 
 /// A grid pixel's flags, one byte: it holds fragments or an estimate; an estimate there becomes a fragment.
 constexpr uint8_t kContent = 1, kReceives = 2;
+
+/// A slab whose samples' CoC radii keep this many cells of radius has its fills merged per cell of 2 to 16 output
+/// pixels a side: its spread leaves nothing finer than about 1/r cycles a pixel, so one fragment at the centroid
+/// of a cell's filled pixels, carrying their sum, spreads as they would.
+constexpr int kCellsPerRadius = 16;
 
 /// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
 /// cost grows with its square.
@@ -244,6 +250,87 @@ bool isFill(const SlabGrid& grid, size_t p)
     return grid.receives(p) && grid.knownAt[p] != kUnknown && grid.content(p);
 }
 
+/// A cell's filled pixels as one fill.
+struct MergedFill {
+    int x, y;       ///< the input pixel nearest their centroid
+    float radius;   ///< their alpha-weighted radius
+    size_t values;  ///< where their summed values start in the cell row's list
+};
+
+/// The filled pixels of one row of cells of `cell` input pixels, merged per cell, ordered by row and then x.
+struct MergedRow {
+    std::vector<MergedFill> fills;
+    std::vector<float> values;
+};
+
+MergedRow mergeCellRow(const FragmentField& field, const SlabGrid& grid, int cell, int cy)
+{
+    const int C = grid.channels;
+    const OIIO::ROI& w = grid.window;
+    MergedRow row;
+    for (int cx = floorDiv(w.xbegin, cell); cx <= floorDiv(w.xend - 1, cell); ++cx) {
+        MergedFill m{0, 0, 0.0f, row.values.size()};
+        row.values.resize(row.values.size() + size_t(C), 0.0f);
+        long long sumX = 0, sumY = 0, n = 0;
+        float weight = 0.0f;
+        for (int y = std::max(cy * cell, w.ybegin); y < std::min((cy + 1) * cell, w.yend); ++y)
+            for (int x = std::max(cx * cell, w.xbegin); x < std::min((cx + 1) * cell, w.xend); ++x)
+                if (const size_t p = grid.index(x, y); isFill(grid, p)) {
+                    const float* v = &grid.values[p * size_t(C)];
+                    for (int c = 0; c < C; ++c)
+                        row.values[m.values + size_t(c)] += v[c];
+                    const float a = std::max(v[field.channels.alpha], 1e-6f);  // as prepareGrid weighs radii
+                    m.radius += a * grid.radius[p], weight += a;
+                    sumX += x, sumY += y, ++n;
+                }
+        if (n == 0) {
+            row.values.resize(m.values);
+            continue;
+        }
+        m.x = int(floorDiv(int(2 * sumX + n), int(2 * n))), m.y = int(floorDiv(int(2 * sumY + n), int(2 * n)));
+        m.radius /= weight;
+        row.fills.push_back(m);
+    }
+    std::stable_sort(row.fills.begin(), row.fills.end(),
+                     [](const MergedFill& a, const MergedFill& b) { return std::make_pair(a.y, a.x) < std::make_pair(b.y, b.x); });
+    return row;
+}
+
+/// slab.fills ← the grid's filled pixels merged per cell of `cell` input pixels (> 1), row by row in increasing
+/// x: the cells merged row by row of cells, then counted per input row, then copied into storage allocated once.
+/// Returns the number of fills.
+long long collectMergedFills(const FragmentField& field, const SlabGrid& grid, int cell, SlabFragments& slab,
+                             int nthreads)
+{
+    const int C = grid.channels, rows = field.window.height();
+    const int cy0 = floorDiv(grid.window.ybegin, cell), cy1 = floorDiv(grid.window.yend - 1, cell) + 1;
+    std::vector<MergedRow> merged(size_t(std::max(0, cy1 - cy0)));
+    OIIO::parallel_for(int64_t(cy0), int64_t(cy1), [&](int64_t cy) {
+        merged[size_t(cy - cy0)] = mergeCellRow(field, grid, cell, int(cy));
+    }, parallelItems(nthreads));
+    FragmentRows& fills = slab.fills;
+    fills.rowStart.assign(size_t(rows) + 1, 0);
+    for (const MergedRow& row : merged)
+        for (const MergedFill& m : row.fills)
+            ++fills.rowStart[size_t(m.y - field.window.ybegin) + 1];
+    for (int row = 0; row < rows; ++row)
+        fills.rowStart[size_t(row) + 1] += fills.rowStart[size_t(row)];
+    const size_t total = fills.rowStart.back();
+    fills.x.resize(total), fills.radius_px.resize(total), fills.values.resize(total * size_t(C));
+    std::vector<size_t> firstOut(merged.size() + 1, 0);  // cell rows hold consecutive input rows
+    for (size_t r = 0; r < merged.size(); ++r)
+        firstOut[r + 1] = firstOut[r] + merged[r].fills.size();
+    OIIO::parallel_for(size_t(0), merged.size(), [&](size_t r) {
+        size_t out = firstOut[r];
+        for (const MergedFill& m : merged[r].fills) {
+            fills.x[out] = m.x, fills.radius_px[out] = m.radius;
+            std::copy_n(&merged[r].values[m.values], C, &fills.values[out * size_t(C)]);
+            ++out;
+        }
+    }, parallelItems(nthreads));
+    return (long long)total;
+}
+
 /// slab.fills ← the grid's filled pixels, row by row in increasing x: the rows' sizes counted first, so that
 /// each row is then written by its own task into storage allocated once. Returns the number of fills.
 long long collectFills(const FragmentField& field, const SlabGrid& grid, SlabFragments& slab, int nthreads)
@@ -288,11 +375,22 @@ int meanReach(const FragmentField& field, const SlabFragments& slab)
     return std::clamp(int(std::lround(slab.maxAbsRadius_px * s)), 1, kWidestMean_px * s);
 }
 
-/// In-fills one slab over `window` (its fragments' pixels grown by its steps and reach); returns the number of
-/// fills. The last slab's grid done asking them, the field's per-pixel records are released (and, when asked,
-/// handed back): the background slab is the last, and its grid and its fills are the in-fill's peak.
-long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const OIIO::ROI& window, bool last,
-                     bool releaseFreedMemory, SlabGrid& grid, int nthreads)
+/// The side of the cells a slab's fills are merged in, input pixels: the coarsest of 1 to coarsestCell_px output
+/// pixels on which its samples' radii keep kCellsPerRadius cells (1: not merged).
+int mergeCell(const FragmentField& field, const SlabFragments& slab, int coarsestCell_px)
+{
+    int cell = 1;
+    while (2 * cell <= coarsestCell_px && slab.minAbsRadius_px >= kCellsPerRadius * 2 * cell)
+        cell *= 2;
+    return cell == 1 ? 1 : cell * field.supersample;
+}
+
+/// In-fills one slab over `window` (its fragments' pixels grown by its steps and reach), its fills merged per
+/// cell of `cell` input pixels; returns the number of fills. The last slab's grid done asking them, the field's
+/// per-pixel records are released (and, when asked, handed back): the background slab is the last, and its grid
+/// and its fills are the in-fill's peak.
+long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const OIIO::ROI& window, int cell,
+                     bool last, bool releaseFreedMemory, SlabGrid& grid, int nthreads)
 {
     const int reach = meanReach(field, slab);
     prepareGrid(field, slab.slab, slab.own, window, grid, nthreads);
@@ -309,12 +407,12 @@ long long inFillSlab(FragmentField& field, SlabFragments& slab, int steps, const
     for (size_t p : ring)  // queued for a ring past the last step: unknown after all
         grid.knownAt[p] = kUnknown;
     std::vector<size_t>().swap(ring);
-    return collectFills(field, grid, slab, nthreads);
+    return cell == 1 ? collectFills(field, grid, slab, nthreads) : collectMergedFills(field, grid, cell, slab, nthreads);
 }
 
 }  // namespace
 
-void inFill(FragmentField& field, int nthreads, bool releaseFreedMemory)
+void inFill(FragmentField& field, int coarsestCell_px, int nthreads, bool releaseFreedMemory)
 {
     // Steps per slab: what can show through the spread of the slabs in front, plus the slab's own spread.
     std::vector<int> steps(field.slabs.size());
@@ -339,7 +437,8 @@ void inFill(FragmentField& field, int nthreads, bool releaseFreedMemory)
     field.fills = 0;
     for (size_t i = 0; i < field.slabs.size(); ++i)
         if (field.slabs[i].size() > 0)
-            field.fills += inFillSlab(field, field.slabs[i], steps[i], windows[i], i == last, releaseFreedMemory,
+            field.fills += inFillSlab(field, field.slabs[i], steps[i], windows[i],
+                                       mergeCell(field, field.slabs[i], coarsestCell_px), i == last, releaseFreedMemory,
                                        grid, nthreads);
 }
 

@@ -141,7 +141,7 @@ public:
             return false;
         stats_.fragmentSeconds = timer_.lap();
         if (options_.inFill)
-            inFill(field_, nthreads_, options_.releaseFreedMemory);
+            inFill(field_, options_.coarsestCell_px, nthreads_, options_.releaseFreedMemory);
         stats_.slabs = int(std::count_if(field_.slabs.begin(), field_.slabs.end(),
                                          [](const SlabFragments& s) { return s.size() > 0; }));  // the fft spends them
         field_.releaseRecords();
@@ -189,7 +189,7 @@ public:
             return false;
         job.out = outputPixels(dst, job.region, src_.deep() ? nullptr : src_.localpixels(), staging);
         if (options_.method == DefocusMethod::Fft)
-            stats_.fftKernels = compositeLayersFft(job, options_.fftMergedLevels);
+            stats_.fftKernels = compositeLayersFft(job, options_.fftMergedLevels, options_.coarsestCell_px);
         else
             compositeLayers(job);
         if (!src_.deep() && !passThroughFlatData(src_, options_, job.region, job.out, nthreads_, &error))

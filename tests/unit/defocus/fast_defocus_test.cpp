@@ -146,4 +146,91 @@ TEST(FastDefocusExact, TinyApertureGivesBackTheInput)
     EXPECT_LT(OIIO::ImageBufAlgo::compare(out, src, 0.0f, 0.0f).maxerror, 2e-6);
 }
 
+/// kLens at f/1: wide circles at finite depths.
+focus::Lens wideLens()
+{
+    focus::Lens lens = kLens;
+    lens.fNumber = 1.0;
+    return lens;
+}
+
+/// A wide frame whose blur keeps 16 cells of radius on cells of 2 and 4 px: a wall at 70 px behind focus, a disc
+/// at −40 px in front, a ground ramp from 34 to 66 px (continuous depth, many tables a slab), checks of 9 px.
+OIIO::ImageBuf wideFrame(int width, int height)
+{
+    OIIO::ImageBuf buf = focus::test::makeImage(width, height, {"R", "G", "B", "A", "Z"});
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const double dx = x - 110.0, dy = y - 70.0;
+            const double coc = dx * dx + dy * dy < 45.0 * 45.0 ? -40.0
+                               : y >= 120                      ? 34.0 + 32.0 * (height - 1 - y) / (height - 121.0)
+                                                               : 70.0;
+            const float check = ((x / 9 + y / 9) & 1) ? 1.0f : 0.15f;
+            const float pixel[5] = {check * (x + 1.0f) / width, check * (1.0f - float(y) / height), 0.5f * check,
+                                    1.0f, float(focus::test::depthForCocRadius(wideLens(), coc, width))};
+            buf.setpixel(x, y, pixel);
+        }
+    return buf;
+}
+
+OIIO::ImageBuf refocusOnCells(const OIIO::ImageBuf& src, const focus::Lens& lens, int coarsestCell_px,
+                              focus::DefocusStats& stats, bool inFill = true, int nthreads = 0)
+{
+    focus::DefocusOptions options;
+    options.method = focus::DefocusMethod::Fft;
+    options.coarsestCell_px = coarsestCell_px;
+    options.inFill = inFill;
+    options.stats = &stats;
+    OIIO::ImageBuf out;
+    EXPECT_TRUE(focus::defocus(out, src, lens, options, {}, nthreads)) << out.geterror();
+    return out;
+}
+
+TEST(FastDefocusCells, AWideBlurConvolvesOnCellsWithinTheBoundOfTheOutputsOwnPixels)
+{
+    const OIIO::ImageBuf src = wideFrame(360, 240);
+    focus::DefocusStats onCells, onPixels, onTwoThreads;
+    const OIIO::ImageBuf coarse = refocusOnCells(src, wideLens(), 16, onCells, false, 1);
+    const OIIO::ImageBuf fine = refocusOnCells(src, wideLens(), 1, onPixels, false);
+    EXPECT_GT(OIIO::ImageBufAlgo::compare(coarse, fine, 0.0f, 0.0f).maxerror, 0.0);  // the cells were used
+    EXPECT_LT(normalisedRmse(coarse, fine), 1e-3);
+    // Fewer kernels: a slab's tables on cells are shared half a cell of radius apart.
+    EXPECT_LT(onCells.fftKernels, onPixels.fftKernels);
+    const OIIO::ImageBuf two = refocusOnCells(src, wideLens(), 16, onTwoThreads, false, 2);
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(coarse, two, 0.0f, 0.0f).maxerror, 0.0);
+}
+
+TEST(FastDefocusCells, AWideBlursFillsAreMergedPerCell)
+{
+    const OIIO::ImageBuf src = wideFrame(360, 240);
+    focus::DefocusStats onCells, onPixels;
+    const OIIO::ImageBuf coarse = refocusOnCells(src, wideLens(), 16, onCells);
+    const OIIO::ImageBuf fine = refocusOnCells(src, wideLens(), 1, onPixels);
+    // The wall's and the ramp's fills, a quarter or a sixteenth as many, spread as the pixels' would: the
+    // image moves by the estimate's merge only (the thin-lens truth of docs/performance.md finds it no farther).
+    EXPECT_LT(onCells.filledFragments, onPixels.filledFragments / 2);
+    EXPECT_LT(normalisedRmse(coarse, fine), 3e-3);
+}
+
+TEST(FastDefocusCells, ANarrowBlurStaysOnTheOutputsOwnPixels)
+{
+    const OIIO::ImageBuf src = frame();  // circles of at most 24 px: fewer than 16 cells of 2 px
+    focus::DefocusStats onCells, onPixels;
+    const OIIO::ImageBuf coarse = refocusOnCells(src, kLens, 16, onCells);
+    const OIIO::ImageBuf fine = refocusOnCells(src, kLens, 1, onPixels);
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(coarse, fine, 0.0f, 0.0f).maxerror, 0.0);
+    EXPECT_EQ(onCells.filledFragments, onPixels.filledFragments);
+}
+
+TEST(FastDefocusCells, RefusesACellThatIsNotAPowerOfTwoUpTo16)
+{
+    for (int cell : {0, 3, 32}) {
+        focus::DefocusOptions options;
+        options.coarsestCell_px = cell;
+        OIIO::ImageBuf out;
+        EXPECT_FALSE(focus::defocus(out, frame(), kLens, options)) << cell;
+        EXPECT_NE(out.geterror().find("coarsest cell"), std::string::npos) << out.geterror();
+    }
+}
+
 }  // namespace
