@@ -101,6 +101,39 @@ TEST(Fidelity, DefocusOfPinholeMatchesThinLensAwayFromSilhouettes)
     }
 }
 
+// Wide blur on coarse cells (DefocusOptions::coarsestCell_px) against the same thin-lens truth as on the output's
+// own pixels: jumps at 640×360 through a 55 mm f/1 focused at 0.5 m, the wall's CoC radius ≈ 60 px, so that its
+// slabs merge their fills on cells of 2 px and convolve on them.
+TEST(Fidelity, AWideBlurOnCellsIsAsCloseToTheThinLensAsOnPixels)
+{
+    const focus::Scene scene = focus::test::loadSample("jumps.json");
+    focus::PinholeOptions pin;
+    pin.width = 640, pin.height = 360;
+    OIIO::ImageBuf pinhole, truth;
+    ASSERT_TRUE(focus::renderPinhole(pinhole, scene, pin)) << pinhole.geterror();
+    const focus::Lens lens = focus::test::sceneLens(scene, 1.0, 0.5);
+    focus::ThinLensOptions tl;
+    tl.width = pin.width, tl.height = pin.height;
+    tl.samplesPerPixel = 128;
+    ASSERT_TRUE(focus::renderThinLens(truth, scene, lens, tl)) << truth.geterror();
+    const std::vector<bool> none(size_t(pin.width) * size_t(pin.height), false);
+    double rmse[2];
+    focus::DefocusStats stats[2];
+    for (int i = 0; i < 2; ++i) {
+        focus::DefocusOptions opt;
+        opt.coarsestCell_px = i == 0 ? 1 : 16;
+        opt.stats = &stats[i];
+        OIIO::ImageBuf refocused;
+        ASSERT_TRUE(focus::defocus(refocused, pinhole, lens, opt)) << refocused.geterror();
+        rmse[i] = rmseRgb(refocused, truth, none).inside;
+    }
+    std::cout << "[ fidelity ] jumps 640x360 f/1 focus 0.5 m (max CoC " << stats[1].maxCocDiameter_px
+              << " px): RMSE on pixels " << rmse[0] << " (" << stats[0].filledFragments << " fills), on cells "
+              << rmse[1] << " (" << stats[1].filledFragments << " fills)\n";
+    EXPECT_LT(stats[1].filledFragments, stats[0].filledFragments);  // the cells were used
+    EXPECT_LT(rmse[1], 1.01 * rmse[0]);
+}
+
 }  // namespace
 
 // samples/jumps.json: posts and balls from 0.7 m to 4 m before a wall at 14 m — depth jumps of up to 20× at every
