@@ -108,7 +108,7 @@ struct DefocusOptions {
     /// against Layered on the bench's blades frame at 64 px.
     int fftMergedLevels = 0;
     /// Layered and Fft: the widest cell, px a side (1, 2, 4, 8 or 16), that a slab of wide blur works on. A
-    /// spread of CoC radius r leaves little finer than about 1/r cycles a pixel, so a slab whose radii keep 16
+    /// spread of CoC radius r leaves little finer than about 1/r cycles a pixel, so a slab whose radii keep 8
     /// cells of radius has its in-filled estimates merged per cell (one fragment at their centroid), and with
     /// Fft one whose tables keep 24 cells of radius convolves on them where that costs less (the cells' splat,
     /// mean and bilinear read-back blur a further ≈ 0.65 cell, under 3 % of the radius). 1 = every slab on the

@@ -28,7 +28,7 @@ constexpr uint8_t kContent = 1, kReceives = 2;
 /// A slab whose samples' CoC radii keep this many cells of radius has its fills merged per cell of 2 to 16 output
 /// pixels a side: its spread leaves nothing finer than about 1/r cycles a pixel, so one fragment at the centroid
 /// of a cell's filled pixels, carrying their sum, spreads as they would.
-constexpr int kCellsPerRadius = 16;
+constexpr int kCellsPerRadius = 8;
 
 /// The estimate's mean reaches at most this many output pixels: wide enough to average a fine texture, and the
 /// cost grows with its square.

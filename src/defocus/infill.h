@@ -19,7 +19,7 @@ namespace focus::detail {
 /// pixels receive the estimate as a fragment; the thinly seen ones keep their own fragments and only pass the
 /// estimate on. Deterministic for any nthreads. Releases the field's per-pixel records once the last slab has read
 /// them, and with releaseFreedMemory hands the freed heap back to the kernel (util/heap.h).
-/// A slab whose samples' CoC radii all keep 16 cells of radius on cells of 2 to coarsestCell_px output pixels a
+/// A slab whose samples' CoC radii all keep 8 cells of radius on cells of 2 to coarsestCell_px output pixels a
 /// side has its fills merged per such cell (the coarsest): one fill at the centroid of the cell's filled pixels
 /// with their summed values and alpha-weighted radius, which its spread cannot tell from theirs.
 void inFill(FragmentField& field, int coarsestCell_px, int nthreads, bool releaseFreedMemory);

@@ -154,7 +154,7 @@ focus::Lens wideLens()
     return lens;
 }
 
-/// A wide frame whose blur keeps 16 cells of radius on cells of 2 and 4 px: a wall at 70 px behind focus, a disc
+/// A wide frame whose blur keeps 24 cells of radius on cells of 2 px and 8 on cells of 4 and 8 px: a wall at 70 px behind focus, a disc
 /// at −40 px in front, a ground ramp from 34 to 66 px (continuous depth, many tables a slab), checks of 9 px.
 OIIO::ImageBuf wideFrame(int width, int height)
 {
@@ -214,10 +214,12 @@ TEST(FastDefocusCells, AWideBlursFillsAreMergedPerCell)
 
 TEST(FastDefocusCells, ANarrowBlurStaysOnTheOutputsOwnPixels)
 {
-    const OIIO::ImageBuf src = frame();  // circles of at most 24 px: fewer than 16 cells of 2 px
+    focus::Lens lens = kLens;
+    lens.fNumber = 4.0;  // circles of at most 12 px: fewer than 8 cells of 2 px
+    const OIIO::ImageBuf src = frame();
     focus::DefocusStats onCells, onPixels;
-    const OIIO::ImageBuf coarse = refocusOnCells(src, kLens, 16, onCells);
-    const OIIO::ImageBuf fine = refocusOnCells(src, kLens, 1, onPixels);
+    const OIIO::ImageBuf coarse = refocusOnCells(src, lens, 16, onCells);
+    const OIIO::ImageBuf fine = refocusOnCells(src, lens, 1, onPixels);
     EXPECT_EQ(OIIO::ImageBufAlgo::compare(coarse, fine, 0.0f, 0.0f).maxerror, 0.0);
     EXPECT_EQ(onCells.filledFragments, onPixels.filledFragments);
 }
