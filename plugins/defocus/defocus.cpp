@@ -163,11 +163,22 @@ bool readDepthInterpretation(const focus::Modifiers& m, focus::DepthInterpretati
     return why.empty();
 }
 
+/// cell=: a power of two from 1 to 16 px.
+bool readCell(const focus::Modifiers& m, int& cell_px, std::string& why)
+{
+    if (!m.getInt("cell", cell_px, 1, 16, &why))
+        return false;
+    if ((cell_px & (cell_px - 1)) == 0)
+        return true;
+    why = "cell=" + m.get("cell") + " must be 1, 2, 4, 8 or 16 (px)";
+    return false;
+}
+
 bool readMethodOptions(const focus::Modifiers& m, focus::DefocusOptions& options, std::string& why)
 {
     return readChoice(m, "method", focus::parseDefocusMethod, {"fft", "layered", "potmesil"}, options.method, why)
            && m.getInt("fftmerge", options.fftMergedLevels, 0, kMostInt, &why)
-           && m.getInt("cell", options.coarsestCell_px, 1, 16, &why)
+           && readCell(m, options.coarsestCell_px, why)
            && m.getFlag("coc", options.cocChannel, &why) && m.getFlag("matte", options.focusMatte, &why)
            && m.getFlag("infill", options.inFill, &why)
            && readNumber(m, "slab", options.slabWidth_px, positive, "be a positive number of px", why);

@@ -172,6 +172,14 @@ TEST(DeepCli, MethodsAndDepthModifiers)
                       "--defocus:units=m:slab=0.5", "-o:type=float", dir + "/layered.exr"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_GT(maxDifference(readBack(dir + "/eq22.exr"), readBack(dir + "/layered.exr")), 0.0);
+    // cell=: through an 85 mm f/1.4 focused at 0.6 m the background's radii keep 8 cells of radius, so its
+    // fills are merged.
+    for (const char* cell : {"1", "16"}) {
+        r = runFocustool({"--samplescene:width=480:height=270", "--lens:focal=85:fstop=1.4:focus=0.6",
+                          std::string("--defocus:cell=") + cell, "-o:type=float", dir + "/cell" + cell + ".exr"});
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    EXPECT_GT(maxDifference(readBack(dir + "/cell1.exr"), readBack(dir + "/cell16.exr")), 0.0);
     for (const char* bad : {"--defocus:method=gather", "--defocus:depthmode=log", "--defocus:depthmode=normalized",
                             "--defocus:units=parsec", "--defocus:coc=2", "--defocus:method=potmesil:matte=1",
                             "--defocus:slab=0"}) {

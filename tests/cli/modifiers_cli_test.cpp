@@ -58,6 +58,8 @@ INSTANTIATE_TEST_SUITE_P(
         Refused{{kScene, kLens, "--refocus:adaptive=1:check=7"}, "check=7"},
         // choices
         Refused{{kScene, kLens, "--defocus:psf=star"}, "psf=star"},
+        Refused{{kScene, kLens, "--defocus:cell=3"}, "cell=3"},
+        Refused{{kScene, kLens, "--defocus:cell=32"}, "cell=32"},
         Refused{{kScene, kLens, "--defocus:interp=cubic"}, "interp=cubic"},
         Refused{{kScene, kLens, "--defocus:nonfinite=keep"}, "nonfinite=keep"},
         Refused{{kScene, kLens, "--defocus:depthmode=log"}, "depthmode=log"},
