@@ -29,6 +29,13 @@ constexpr double kFftPointCost = 1.5;
 /// mean) while its transforms shrink with the square of the cell.
 constexpr int kCoarseCellsPerRadius = 24;
 
+/// Where output pixel x (counted from the padded tile's first) lies among the cells: the cell at or before its
+/// centre and the weight of the one after.
+struct CellRead {
+    int first;
+    float next;
+};
+
 /// The grid a slab convolves on: square cells of `cell` output pixels a side (1: the output's own pixels).
 struct CellGrid {
     int cell = 1;
@@ -43,9 +50,13 @@ struct CellGrid {
     int fftSize(int r) const { return detail::fftSize(kTile_px / cell + 2 * padding(r)); }
     /// Whether a table of radius r keeps enough cells on this grid.
     bool holds(int r) const { return cell == 1 || r >= kCoarseCellsPerRadius * cell; }
-    /// The cell coordinate of output pixel x's centre, x counted from the padded tile's first pixel: cell k's
-    /// centre at k.
-    float at(int x) const { return (float(x) + 0.5f) / float(cell) - 0.5f; }
+    /// Output pixel x's centre among the cells, cell k's centre at k.
+    CellRead read(int x) const
+    {
+        const float u = (float(x) + 0.5f) / float(cell) - 0.5f;
+        const int first = int(std::floor(u));
+        return {first, u - float(first)};
+    }
 };
 
 struct TileGrid {
@@ -387,33 +398,17 @@ void deposit(const CellGrid& cells, int x, int y, Cf value, std::vector<Cf>& ima
         rowNonzero[size_t(y)] = 1;
         return;
     }
-    const float u = cells.at(x), v = cells.at(y);
-    const int x0 = int(std::floor(u)), y0 = int(std::floor(v));
-    const float fx = u - float(x0), fy = v - float(y0);
+    const CellRead column = cells.read(x), row = cells.read(y);
     for (int j = 0; j < 2; ++j)
         for (int i = 0; i < 2; ++i) {
-            const int cx = x0 + i, cy = y0 + j;
+            const int cx = column.first + i, cy = row.first + j;
             if (cx < 0 || cx >= n || cy < 0 || cy >= n)  // a cell off the padding reaches no pixel of the tile
                 continue;
-            const float share = (i ? fx : 1.0f - fx) * (j ? fy : 1.0f - fy);
+            const float share = (i ? column.next : 1.0f - column.next) * (j ? row.next : 1.0f - row.next);
             Cf& at = image[size_t(cy) * size_t(n) + size_t(cx)];
             at.re += share * value.re, at.im += share * value.im;
             rowNonzero[size_t(cy)] = 1;
         }
-}
-
-/// Where output pixel x (counted from the padded tile's first) reads the cells: the cell at or before its centre
-/// and the weight of the one after.
-struct CellRead {
-    int first;
-    float next;
-};
-
-CellRead cellRead(const CellGrid& cells, int x)
-{
-    const float u = cells.at(x);
-    const int first = int(std::floor(u));
-    return {first, u - float(first)};
 }
 
 /// The layer's planes a (and b, unless −1) += the real and negated imaginary parts of the convolved sum, read
@@ -435,17 +430,17 @@ void readBack(const FftPlan& fft, const CellGrid& cells, int ox, int oy, Cf* sum
             }
         return;
     }
-    fft.forward2dRows(sum, scratch, cellRead(cells, layer.y0 - oy).first, cellRead(cells, layer.y1 - 1 - oy).first + 2);
+    fft.forward2dRows(sum, scratch, cells.read(layer.y0 - oy).first, cells.read(layer.y1 - 1 - oy).first + 2);
     std::vector<CellRead> columns;
     for (int x = layer.x0; x < layer.x1; ++x)
-        columns.push_back(cellRead(cells, x - ox));
+        columns.push_back(cells.read(x - ox));
+    const auto lerp = [](Cf p, Cf q, float t) { return Cf{p.re + t * (q.re - p.re), p.im + t * (q.im - p.im)}; };
     for (int y = layer.y0; y < layer.y1; ++y) {
-        const CellRead row = cellRead(cells, y - oy);
+        const CellRead row = cells.read(y - oy);
         const Cf* above = sum + size_t(row.first) * n;
         const Cf* below = above + n;
         for (int x = layer.x0; x < layer.x1; ++x) {
             const CellRead c = columns[size_t(x - layer.x0)];
-            const auto lerp = [](Cf p, Cf q, float t) { return Cf{p.re + t * (q.re - p.re), p.im + t * (q.im - p.im)}; };
             const Cf v = lerp(lerp(above[c.first], above[c.first + 1], c.next),
                               lerp(below[c.first], below[c.first + 1], c.next), row.next);
             *layer.at(a, x, y) += v.re;

@@ -287,7 +287,8 @@ MergedRow mergeCellRow(const FragmentField& field, const SlabGrid& grid, int cel
             row.values.resize(m.values);
             continue;
         }
-        m.x = int(floorDiv(int(2 * sumX + n), int(2 * n))), m.y = int(floorDiv(int(2 * sumY + n), int(2 * n)));
+        // The nearest pixel, halves rounded up; in doubles, as the sums of a wide cell overflow an int.
+        m.x = int(std::floor(double(sumX) / double(n) + 0.5)), m.y = int(std::floor(double(sumY) / double(n) + 0.5));
         m.radius /= weight;
         row.fills.push_back(m);
     }

@@ -13,14 +13,24 @@
 namespace focus::detail {
 namespace {
 
+/// The channels of light of src: all but depth and data.
+std::vector<int> lightChannels(const OIIO::ImageSpec& spec, const DataChannels& dataChannels)
+{
+    std::vector<int> light;
+    for (int c = 0; c < spec.nchannels; ++c)
+        if (c != spec.z_channel && !dataChannels.contains(spec.channel_name(c)))
+            light.push_back(c);
+    return light;
+}
+
 /// The alpha of pixel (x, y) of src's data window, a deep pixel's samples composited front to back. A flat image
-/// without alpha holds an opaque sample where a channel of light is not zero, none elsewhere (toDeepSamples).
-float flattenedAlpha(const OIIO::ImageBuf& src, int alphaChannel, const DataChannels& dataChannels, int x, int y)
+/// without alpha holds an opaque sample where a channel of light (`light`) is not zero, none elsewhere
+/// (toDeepSamples).
+float flattenedAlpha(const OIIO::ImageBuf& src, int alphaChannel, const std::vector<int>& light, int x, int y)
 {
     if (!src.deep() && alphaChannel < 0) {
-        const OIIO::ImageSpec& spec = src.spec();
-        for (int c = 0; c < spec.nchannels; ++c)
-            if (c != spec.z_channel && !dataChannels.contains(spec.channel_name(c)) && src.getchannel(x, y, 0, c) != 0.0f)
+        for (int c : light)
+            if (src.getchannel(x, y, 0, c) != 0.0f)
                 return 1.0f;
         return 0.0f;
     }
@@ -41,12 +51,13 @@ std::vector<uint32_t> transparentCounts(const OIIO::ImageBuf& src, int alphaChan
 {
     const OIIO::ROI data = src.roi();
     const size_t W = size_t(data.width()) + 1, H = size_t(data.height()) + 1;
+    const std::vector<int> light = lightChannels(src.spec(), dataChannels);  // once: names are matched as strings
     std::vector<uint32_t> count(W * H, 0);
     OIIO::parallel_for(int64_t(data.ybegin), int64_t(data.yend), [&](int64_t y) {
         uint32_t* counts = &count[size_t(y - data.ybegin + 1) * W];
         for (int x = data.xbegin; x < data.xend; ++x)
             counts[x - data.xbegin + 1] =
-                counts[x - data.xbegin] + (flattenedAlpha(src, alphaChannel, dataChannels, x, int(y)) < kOpaqueAlpha ? 1 : 0);
+                counts[x - data.xbegin] + (flattenedAlpha(src, alphaChannel, light, x, int(y)) < kOpaqueAlpha ? 1 : 0);
     }, parallelItems(nthreads));
     for (size_t y = 1; y < H; ++y)
         for (size_t x = 0; x < W; ++x)
